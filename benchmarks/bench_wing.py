@@ -5,9 +5,11 @@ Prints the best-of-N wall time of
 * the p-k analysis with Theodorsen strip theory over 250 speeds (1-250 m/s; target < 1 s),
   including the refinement of every crossing and the divergence speed;
 * one evaluation of the generalised aerodynamic matrix Q(k) at 250 reduced frequencies;
-* the exact flutter boundary (Kronecker sum) of the quasi-steady strip model with apparent mass
+* the exact flutter boundary (bialternate sum) of the quasi-steady strip model with apparent mass
   (12 states) and of the finite-state Jones strip model (24 states; target < 50 ms), beside the
-  p-k analysis of the Jones model, whose flutter point is exact for a rational C(k);
+  p-k analysis of the Jones model, whose flutter point is exact for a rational C(k), and beside
+  the same boundary from the quadratic (companion) problem in U that the reduced-time pencil
+  replaces;
 * the assembly of the wing (Rayleigh-Ritz matrices) and of the strip matrices.
 
 Run: ``python benchmarks/bench_wing.py [--repeat N]``.
@@ -20,7 +22,7 @@ import argparse
 import numpy as np
 
 from wingflutter.aero.strip import StripJones, StripQuasiSteady, StripTheodorsen
-from wingflutter.flutter.boundary import exact_boundary
+from wingflutter.flutter.boundary import exact_boundary, kronecker_flutter_speeds
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import RectangularPlanform
 from wingflutter.solve.analysis import Flow
@@ -61,16 +63,19 @@ def main() -> None:
     print(f"  p-k analysis, Theodorsen strip theory : {1e3 * t_pk:8.2f} ms  (target < 1000 ms)"
           f"  U_F = {result.flutter_speed:.4f} m/s, omega_F = {result.flutter_frequency:.4f} rad/s")
     first = f"{flutter[0].speed:.4f} m/s" if flutter else "none"
-    print(f"  exact QS strip boundary (Kronecker)   : {1e3 * t_exact:8.2f} ms  (12 states)  first flutter {first}")
+    print(f"  exact QS strip boundary (bialternate) : {1e3 * t_exact:8.2f} ms  (12 states)  first flutter {first}")
     jones = StripJones()
     t_jpk, jres = best_of_with_result(lambda: PK().analyze(wing, jones, flow, Classifier()), args.repeat)
     jsys = jones.system(wing, flow.density)
-    t_jexact, jpoints = best_of_with_result(lambda: exact_boundary(jsys), 1)
+    t_jexact, jpoints = best_of_with_result(lambda: exact_boundary(jsys), args.repeat)
+    t_companion, companion = best_of_with_result(lambda: kronecker_flutter_speeds(jsys, reduced=False), 1)
     jflutter = [p for p in jpoints if p.kind == "flutter" and p.direction > 0]
-    jfirst = f"{jflutter[0].speed:.4f} m/s" if jflutter else "none"
-    print(f"  p-k analysis, Jones strip theory      : {1e3 * t_jpk:8.2f} ms  U_F = {jres.flutter_speed:.4f} m/s")
-    print(f"  exact Jones strip boundary (Kronecker): {1e3 * t_jexact:8.2f} ms  ({jsys.n_states} states, target < 50 ms, one run)"
+    jfirst = f"{jflutter[0].speed:.6f} m/s" if jflutter else "none"
+    print(f"  p-k analysis, Jones strip theory      : {1e3 * t_jpk:8.2f} ms  U_F = {jres.flutter_speed:.6f} m/s")
+    print(f"  exact Jones strip boundary (reduced)  : {1e3 * t_jexact:8.2f} ms  ({jsys.n_states} states, target < 50 ms)"
           f"  first flutter {jfirst}")
+    print(f"  same, companion problem in U (1 run)  : {1e3 * t_companion:8.2f} ms  first root {companion[0][0]:.6f} m/s"
+          f"  -> reduced-time pencil is {t_companion / t_jexact:.0f}x faster")
 
 
 if __name__ == "__main__":

@@ -201,3 +201,32 @@ def test_kronecker_boundary_with_only_round_off_roots():
                                                  radius_of_gyration_squared=0.5, semichord=1.0, pitch_frequency=1.0, density=1.0)
     result = analyze(section, aero=Jones(), flow=Flow(density=1.0, grid=SpeedGrid(speed_max=5.0, speed_step=0.05)))
     strict_json(result.to_json())
+
+
+NEGATIVE_DAMPING = dict(mass_ratio=149.0, frequency_ratio=0.9375, elastic_axis=0.296875, cg_offset=-0.103515625,
+                        radius_of_gyration_squared=0.030715484619140625)
+
+
+@validation(kind="edge case", source="regression (deep randomised run): negative total aerodynamic damping (a3 < 0) with a positive "
+            "Hurwitz polynomial gave exact flutter speed None beside a sweep unstable from U -> 0+",
+            tolerance="exact: U_F = 0 from both routes")
+def test_negative_total_damping_is_unstable_from_zero_in_the_closed_form():
+    """Quasi-steady + apparent mass, a = 0.297: A3 = -0.028 < 0 while P(W) > 0 for every W."""
+    system = QuasiSteady(apparent_mass=True).system(nondim(**NEGATIVE_DAMPING), 1.0)
+    speed, omega = first_flutter_speed_2dof(system.second_order)
+    assert speed == 0.0 and omega > 0.0
+    assert first_flutter_speed_2dof(system.second_order, 0.1, 10.0) is None
+    result = analyze(nondim(**NEGATIVE_DAMPING), aero=QuasiSteady(apparent_mass=True),
+                     flow=Flow(density=1.0, grid=SpeedGrid(speed_max=10.0, speed_step=0.1)))
+    assert result.unstable_from_zero and result.flutter_speed == 0.0 and result.exact_flutter_speed == 0.0
+
+
+@validation(kind="edge case", source="regression (deep randomised run): the onset crossing of an instability from U -> 0+ sat at 0 or "
+            "1e-5 b omega_alpha depending on the round-off sign of sigma(0)", tolerance="exact: the crossing is U = 0")
+@pytest.mark.parametrize("density", [1.0, 0.4])
+def test_onset_from_zero_is_at_zero_speed_whatever_the_round_off(density):
+    """The same mu at two densities: the first crossing is exactly U = 0 in both."""
+    section = TypicalSection.from_nondimensional(**NEGATIVE_DAMPING, semichord=1.0, pitch_frequency=1.0, density=density)
+    result = analyze(section, aero=QuasiSteady(apparent_mass=True),
+                     flow=Flow(density=density, grid=SpeedGrid(speed_max=4 * math.sqrt(149.0), speed_step=math.sqrt(149.0) / 100)))
+    assert result.crossings[0].speed == 0.0 and result.crossings[0].direction == 1

@@ -29,6 +29,27 @@ whose eigenvalues are all sums :math:`\\lambda_i + \\lambda_j`, is singular. It 
 quadratic in U, so the candidate speeds are the real eigenvalues of one linearised problem
 (Guckenheimer, Myers & Sturmfels, SIAM J. Numer. Anal. 34, 1997). Each candidate is checked for
 a pair on the imaginary axis with :math:`\\omega > 0`.
+
+**Reduced time makes it linear and low-rank.** In the reduced time :math:`\\tau = U t` [m] and
+with the rates scaled to :math:`q' = \\dot q / U` (lag states of the finite-state models keep
+their units), every aerodynamic term is speed-independent and the structural stiffness carries
+:math:`\\theta = 1/U^2` [s^2/m^2]:
+
+.. math::
+
+    x' = B(\\theta) x, \\qquad B(\\theta) = \\frac{1}{U} T^{-1} A(U) T = B_0 + \\theta B_2,
+
+with :math:`T = \\mathrm{diag}(U^{e_i})` (:func:`reduced_time_form` finds the exponents from the
+sparsity of :math:`A_0, A_1, A_2`). The eigenvalues are :math:`p = \\lambda / U`, with the sign of
+the real part kept, so the Hopf points are the real positive roots of the *linear* pencil
+:math:`2B_0 \\odot I + \\theta\\, 2B_2 \\odot I`, of size n(n-1)/2 rather than the companion
+n(n-1). :math:`B_2 = -M^{-1}K` lives in the n_dof rate rows only, so its bialternate sum has
+nonzero rows only for the index pairs touching them (123 of 276 for 24 states). With a shift
+:math:`\\theta_s` and :math:`C_s = C_0 + \\theta_s C_2`, the roots are
+:math:`\\theta = \\theta_s - 1/\\mu` for the eigenvalues :math:`\\mu` of the small matrix
+:math:`D C_s^{-1} E` (D the nonzero rows of :math:`C_2`, E the matching unit columns), because
+every null vector of the pencil satisfies :math:`w = -(\\theta - \\theta_s) D C_s^{-1} E w`
+with :math:`w = D v`.
 """
 
 from __future__ import annotations
@@ -38,6 +59,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+from scipy.optimize import brentq
 from numpy.polynomial import polynomial as P
 
 from wingflutter._validate import InputError
@@ -164,26 +186,170 @@ def hurwitz_flutter_speeds(form: SecondOrderForm) -> list[tuple[float, float]]:
     return out
 
 
-def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6) -> list[tuple[float, float]]:
+def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6, reduced: bool = True) -> list[tuple[float, float]]:
     """Speeds U [m/s] and frequencies omega [rad/s] where A(U) has a pair +-i omega, omega > 0.
 
     Uses the bialternate sum (the Kronecker sum restricted to pairs i < j, so every pair appears
     once and each boundary is a simple root), exact for damped systems. For undamped systems every speed below
     flutter has imaginary pairs and the route does not apply (use :func:`hurwitz_flutter_speeds`).
+    ``reduced=False`` forces the quadratic problem in U instead of the reduced-time pencil (for
+    comparison; both are exact).
     """
-    ksum = bialternate_sum
+    out = []
+    for u in _hopf_candidates(system, reduced=reduced):
+        found = _polished_hopf(system, float(u), tol)
+        if found is not None:
+            out.append(found)
+    return out
+
+
+def _polished_hopf(system: PolynomialSystem, u: float, tol: float) -> tuple[float, float] | None:
+    """A candidate speed u [m/s] refined to its Hopf point (U [m/s], omega [rad/s]), or None.
+
+    The real part of the eigenvalue nearest the candidate's most neutral pair is driven to zero
+    by secant steps, or else bracketed within a relative 1e-8 to 1e-3 of u and its sign change
+    solved by Brent's method, to round-off: an ill-conditioned pencil (Peters' inflow model with 10 states) leaves its roots
+    some 1e-5 off. A candidate whose pair does not cross within 1e-3 is kept only if it is
+    neutral to ``tol`` against the aerodynamic rates of the structural rows at u (a touching
+    boundary); that scale, not |lambda|, rejects the round-off roots near U = 0, where every
+    branch is close to its undamped still-air value.
+    """
+    lam = np.linalg.eigvals(system.matrix(u))
+    target = _zero_sum_pair(lam, tol)
+    if target is None:
+        return None
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    n = system.n_dof
+    rates = (u * system.a1 + u * u * system.a2)[n:2 * n, :2 * n]
+    aero = max(float(np.linalg.norm(rates)), 1e-300)
+
+    def nearest(x):
+        values = np.linalg.eigvals(system.matrix(x))
+        return complex(values[np.argmin(np.abs(values - target))])
+
+    if abs(target.real) <= 1e-12 * aero:
+        return u, target.imag
+    # Secant steps first (two or three eigenvalue solves for a simple crossing), Brent's
+    # bracketing only if they do not settle.
+    x0, s0, x1 = u, target.real, u * (1.0 + 1e-7)
+    for _ in range(6):
+        value = nearest(x1)
+        if abs(x1 - u) > 1e-3 * u:
+            break
+        if abs(value.real) <= 1e-14 * scale or abs(x1 - x0) <= 1e-13 * u:
+            return float(x1), value.imag
+        if value.real == s0:
+            break
+        x0, s0, x1 = x1, value.real, x1 - value.real * (x1 - x0) / (value.real - s0)
+    for delta in (1e-8, 1e-6, 1e-4, 1e-3):
+        lo, hi = u * (1.0 - delta), u * (1.0 + delta)
+        s_lo, s_hi = nearest(lo).real, nearest(hi).real
+        if s_lo * s_hi <= 0.0:
+            root = brentq(lambda x: nearest(x).real, lo, hi, xtol=4 * np.finfo(float).eps * u, rtol=4 * np.finfo(float).eps)
+            return float(root), nearest(root).imag
+    return (u, target.imag) if abs(target.real) <= tol * aero else None
+
+
+def _zero_sum_pair(lam: np.ndarray, tol: float) -> complex | None:
+    """The upper member of the pair of ``lam`` [1/s] closest to summing to zero, if it is a
+    complex-conjugate pair (a Hopf point), else None.
+
+    Pairs a + ib, -a - ib or r, -r also make the bialternate sum singular; they occur only where
+    one eigenvalue is already unstable and mark no boundary.
+    """
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    sums = np.abs(lam[:, None] + lam[None, :])
+    np.fill_diagonal(sums, np.inf)
+    i, j = np.unravel_index(np.argmin(sums), sums.shape)
+    if abs(lam[i].imag) <= tol * scale:
+        return None
+    mirror = np.abs(lam - np.conj(lam[i]))
+    mirror[i] = np.inf
+    if int(np.argmin(mirror)) != j:
+        return None
+    return complex(lam[i] if lam[i].imag > 0.0 else lam[j])
+
+
+def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> np.ndarray:
+    """Positive speeds U [m/s] at which two eigenvalues of A(U) sum to zero, ascending.
+
+    The reduced-time pencil of the module docstring where the system has that form and the
+    shifted matrix is regular; otherwise the quadratic bialternate problem in U.
+    """
     # Round-off zeros are judged against the speed sqrt(|A0|/|A2|) at which the terms balance, not
     # against the largest root: a singular A2 gives near-infinite roots that would hide real ones.
     balance = np.sqrt(np.linalg.norm(system.a0) / max(np.linalg.norm(system.a2), 1e-300))
-    candidates = _positive_real(polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2)), zero=balance)
-    out = []
-    for u in candidates:
-        lam = np.linalg.eigvals(system.matrix(u))
-        scale = max(float(np.max(np.abs(lam))), 1e-300)
-        neutral = lam[(np.abs(lam.real) <= tol * scale) & (lam.imag > tol * scale)]
-        if neutral.size:
-            out.append((float(u), float(neutral.imag[np.argmin(np.abs(neutral.real))])))
-    return out
+    form = reduced_time_form(system) if reduced else None
+    if form is not None:
+        b0, b2 = form
+        shift = balance**-2
+        # Diagonal balancing (a similarity, so the pair sums are kept) conditions the pencil:
+        # 1e9 -> 3e2 for the Jones strip wing.
+        _, (d, _) = scipy.linalg.matrix_balance(b0 + shift * b2, permute=False, separate=True)
+        similarity = d[None, :] / d[:, None]
+        theta = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift)
+        if theta is not None:
+            keep = (np.abs(theta.imag) <= ROOT_IMAG_TOL * np.abs(theta)) & (theta.real > 0.0)
+            return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance)
+    ksum = bialternate_sum
+    return _positive_real(polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2)), zero=balance)
+
+
+def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray] | None:
+    """(B0, B2) with :math:`T^{-1}A(U)T/U = B_0 + B_2/U^2`, or None if A(U) has no such form.
+
+    The state scaling is :math:`T = \\mathrm{diag}(U^{e_i})` with e = 0 for the coordinates, 1 for
+    their rates and one common exponent (0 or 1) for the lag states; entry (i, j) of
+    :math:`A_k` then carries :math:`U^{k - 1 + e_j - e_i}`, which must be :math:`U^0` or
+    :math:`U^{-2}`. Every model of wingflutter without structural damping has this form: the
+    aerodynamic terms scale with the dynamic pressure and the lag poles with U/b.
+
+    Returns
+    -------
+    b0 : ndarray (n, n)
+        Reduced-time matrix at infinite speed [1/m].
+    b2 : ndarray (n, n)
+        Its structural-stiffness part, per :math:`1/U^2` [m/s^2].
+    """
+    n, n_dof = system.n_states, system.n_dof
+    for lag_exponent in (0, 1):
+        e = np.full(n, lag_exponent)
+        e[:n_dof], e[n_dof:2 * n_dof] = 0, 1
+        b0, b2 = np.zeros((n, n)), np.zeros((n, n))
+        for k, a in enumerate((system.a0, system.a1, system.a2)):
+            power = 1 + e[:, None] - e[None, :] - k
+            nonzero = a != 0.0
+            if np.any(nonzero & (power != 0) & (power != 2)):
+                break
+            b0 += np.where(nonzero & (power == 0), a, 0.0)
+            b2 += np.where(nonzero & (power == 2), a, 0.0)
+        else:
+            return b0, b2
+    return None
+
+
+def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> np.ndarray | None:
+    """All finite roots theta [s^2/m^2] of det(2B0 (.) I + theta 2B2 (.) I) = 0 (module docstring).
+
+    Two shifts are tried (a root sitting exactly on the first makes C_s singular); None if the
+    pencil is singular at both, as for a free plunge whose zero pair sums to zero at every speed.
+    """
+    c0, c2 = bialternate_sum(b0), bialternate_sum(b2)
+    rows = np.flatnonzero(np.any(c2 != 0.0, axis=1))
+    if rows.size == 0:
+        return np.empty(0, dtype=complex)
+    unit = np.zeros((c0.shape[0], rows.size))
+    unit[rows, np.arange(rows.size)] = 1.0
+    for theta_s in (shift, -0.5 * shift):
+        lu, piv = scipy.linalg.lu_factor(c0 + theta_s * c2, check_finite=False)
+        pivots = np.abs(np.diag(lu))
+        if pivots.min() <= 1e-12 * pivots.max():
+            continue
+        mu = np.linalg.eigvals(c2[rows] @ scipy.linalg.lu_solve((lu, piv), unit, check_finite=False))
+        # mu = 0 are the roots at theta = infinity (U = 0): the rank of C_2 is below its row count.
+        mu = mu[np.abs(mu) > 1e-13 * max(float(np.max(np.abs(mu))), 1e-300)]
+        return theta_s - 1.0 / mu
+    return None
 
 
 def bialternate_sum(a: np.ndarray) -> np.ndarray:
@@ -310,6 +476,14 @@ def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, spee
     coefficients = _coefficients_from_lists(*matrices)
     (p0, p1, p2), undamped = _boundary_quadratic(coefficients)
     a4, a3, b0, b2, c1, c3, d0, d2, d4 = coefficients
+    if not undamped and (a3 <= 0.0 or c1 <= 0.0):
+        # Hurwitz needs a3 = U A3 > 0 and a1 ~ U C1 > 0 as U -> 0+; A3 is the same at every speed,
+        # so A3 <= 0 (negative total aerodynamic damping) means unstable at every U > 0, and
+        # the roots of P(W) are then no stability boundaries at all.
+        if speed_min == 0.0:
+            return 0.0, omega_scale * math.sqrt(c1 / a3) if c1 * a3 > 0.0 else 0.0
+        if a3 <= 0.0:
+            return None
     if not undamped and p0 < 0.0 and speed_min == 0.0:
         return 0.0, omega_scale * math.sqrt(c1 / a3) if c1 * a3 > 0.0 else 0.0
     lo, hi = (speed_min * speed_scale) ** 2, (speed_max * speed_scale) ** 2

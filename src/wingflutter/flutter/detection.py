@@ -81,6 +81,11 @@ def _refine_damped(system: PolynomialSystem, sweep: Sweep, branch: int, k: int) 
             return l1.real
         return _nearest_eigenvalue(system, u, guess(u)).real
 
+    if u0 == 0.0 and l1.real > 0.0 and abs(l0.real) <= UNSTABLE_TOL * max(float(np.max(np.abs(sweep.eigenvalues[k]))), 1e-300):
+        # In still air the structure is undamped, so sigma(0) is round-off of either sign: a
+        # branch unstable at the next speed is unstable from U -> 0+, and its crossing is U = 0
+        # whatever that round-off says (else brentq would land on it, at ~1e-5 b omega_alpha).
+        return 0.0, l0
     if sigma(u0) == 0.0 or np.sign(sigma(u0)) == np.sign(sigma(u1)):
         # sigma is exactly zero before an undamped system's divergence, so u0 is no root then.
         return _refine_threshold(system, u0, u1, l0, l1, guess)

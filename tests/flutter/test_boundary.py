@@ -1,0 +1,88 @@
+"""Exact stability boundaries: the reduced-time bialternate pencil against the quadratic route.
+
+Both routes are exact, so their flutter speeds must agree to the round-off of the eigenvalue
+solvers (1e-8 relative is far above it and far below any engineering use); the reduced-time
+matrices must reproduce the eigenvalues of A(U)/U to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hp_case import HP
+from wingflutter import QuasiSteady, TypicalSection
+from wingflutter.aero.finite_state import Jones, Peters
+from wingflutter.aero.strip import StripJones, StripQuasiSteady
+from wingflutter.flutter.boundary import bialternate_sum, kronecker_flutter_speeds, reduced_time_form
+from wingflutter.geometry import RectangularPlanform, TrapezoidalPlanform
+from wingflutter.structure.wing_model import Wing
+
+
+def section(**changes):
+    return TypicalSection.from_nondimensional(**{**HP, **changes}, semichord=1.0, pitch_frequency=50.0, density=1.225)
+
+
+def goland(planform=None, modes=2):
+    planform = planform or RectangularPlanform(semi_span=6.096, chord=1.8288)
+    return Wing(planform=planform, elastic_axis=-0.34, cg_offset=0.2, mass_per_span=35.71, pitch_inertia=8.64,
+                bending_stiffness=9.77e6, torsional_stiffness=0.987e6, bending_modes=modes, torsion_modes=modes)
+
+
+SYSTEMS = {
+    "jones section": lambda: Jones().system(section(), 1.225),
+    "peters 6 section": lambda: Peters(states=6).system(section(), 1.225),
+    "peters 10 section": lambda: Peters(states=10).system(section(), 1.225),
+    "quasi-steady section": lambda: QuasiSteady(apparent_mass=True).system(section(), 1.225),
+    "quasi-steady strip": lambda: StripQuasiSteady(apparent_mass=True).system(goland(modes=3), 1.225),
+    "jones strip": lambda: StripJones().system(goland(), 1.225),
+    "jones tapered strip": lambda: StripJones(semichord_groups=2).system(
+        goland(TrapezoidalPlanform(semi_span=6.096, root_chord=2.4, tip_chord=1.2), modes=1), 1.225),
+}
+
+
+def test_bialternate_sum_eigenvalues_are_the_pairwise_sums():
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(6, 6))
+    lam = np.linalg.eigvals(a)
+    i, j = np.tril_indices(6, -1)
+    expected = np.sort_complex(lam[i] + lam[j])
+    assert np.sort_complex(np.linalg.eigvals(bialternate_sum(a))) == pytest.approx(expected, abs=1e-10)
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_reduced_time_form_has_the_eigenvalues_of_a_over_u(name):
+    system = SYSTEMS[name]()
+    b0, b2 = reduced_time_form(system)
+    for u in (3.0, 80.0, 400.0):
+        lam = np.sort_complex(np.linalg.eigvals(system.matrix(u)) / u)
+        p = np.sort_complex(np.linalg.eigvals(b0 + b2 / u**2))
+        assert p == pytest.approx(lam, abs=1e-9 * np.max(np.abs(lam)))
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_reduced_pencil_and_companion_route_give_the_same_flutter_points(name):
+    system = SYSTEMS[name]()
+    reduced = kronecker_flutter_speeds(system)
+    companion = kronecker_flutter_speeds(system, reduced=False)
+    # Points beyond 1e4 m/s are round-off roots of the near-singular pencils, not boundaries.
+    reduced = [p for p in reduced if p[0] < 1e4]
+    companion = [p for p in companion if p[0] < 1e4]
+    assert reduced and len(reduced) == len(companion)
+    for (u1, w1), (u2, w2) in zip(reduced, companion):
+        assert u1 == pytest.approx(u2, rel=1e-8) and w1 == pytest.approx(w2, rel=1e-8)
+        lam = np.linalg.eigvals(system.matrix(u1))
+        assert np.min(np.abs(lam - 1j * w1)) <= 1e-7 * np.max(np.abs(lam))
+
+
+def test_system_without_reduced_form_uses_the_companion_route():
+    """Damping proportional to U^0 (structural damping) breaks the reduced form; the answer stays exact."""
+    system = Jones().system(section(), 1.225)
+    damped = type(system)(a0=system.a0.copy(), a1=system.a1, a2=system.a2, dof_names=system.dof_names)
+    damped.a0[2:4, 2:4] -= 0.5 * np.eye(2)
+    assert reduced_time_form(damped) is None
+    (u, w), = [p for p in kronecker_flutter_speeds(damped) if p[0] < 1e4][:1]
+    lam = np.linalg.eigvals(damped.matrix(u))
+    assert np.min(np.abs(lam - 1j * w)) <= 1e-7 * np.max(np.abs(lam)) and math.isfinite(u)
