@@ -17,6 +17,7 @@ from wingflutter._validate import InputError
 from wingflutter.aero.quasi_steady import QuasiSteady
 from wingflutter.aero.strip import (
     StripJones,
+    StripPeters,
     StripQuasiSteady,
     StripSteady,
     StripTheodorsen,
@@ -186,6 +187,12 @@ def test_bad_options(bad):
         StripTheodorsen(**bad)
 
 
+@pytest.mark.parametrize("bad", [dict(states=0), dict(states=11), dict(states=2.5), dict(semichord_groups=0), dict(tip_loss="x")])
+def test_bad_peters_strip_options(bad):
+    with pytest.raises(InputError, match=next(iter(bad))):
+        StripPeters(**bad)
+
+
 def _flutter_root_error(wing, aero, result):
     """Distance of the nearest eigenvalue of A(U_F) from i omega_F, relative to omega_F."""
     eig = np.linalg.eigvals(aero.system(wing, RHO).matrix(result.flutter_speed))
@@ -194,16 +201,16 @@ def _flutter_root_error(wing, aero, result):
 
 @validation(kind="property", source="a rational C(k) makes the p-k flutter point an exact eigenvalue of the finite-state system",
             tolerance="1e-7 relative (p-k converged to 1e-9 in k, crossing refined to 1e-10)")
+@pytest.mark.parametrize("aero", [StripJones(semichord_groups=3), StripPeters(states=4, semichord_groups=3)], ids=["jones", "peters"])
 @pytest.mark.parametrize("planform", [RectangularPlanform(semi_span=L, chord=C),
                                       TrapezoidalPlanform(semi_span=L, root_chord=2.4, tip_chord=1.2)])
-def test_jones_state_space_and_frequency_domain_agree_at_flutter(planform):
+def test_finite_state_strip_state_space_and_frequency_domain_agree_at_flutter(planform, aero):
     from wingflutter.flutter.classify import Classifier
     from wingflutter.solve.analysis import Flow
     from wingflutter.solve.pk import PK
     from wingflutter.solve.sweep import SpeedGrid
 
     wing = Wing(planform=planform, bending_modes=2, torsion_modes=2, **PROPS)
-    aero = StripJones(semichord_groups=3)
     result = PK().analyze(wing, aero, Flow(density=RHO, grid=SpeedGrid(speed_min=5, speed_max=250, speed_step=5)), Classifier())
     assert result.flutter_speed is not None
     assert _flutter_root_error(wing, aero, result) < 1e-7
@@ -215,6 +222,42 @@ def test_jones_uniform_wing_has_one_lag_group_and_matches_jones_c():
     assert aero.system(wing, RHO).n_states == 12 + 12
     theo = StripTheodorsen().frequency_domain(wing, RHO).aero(np.array(0.0))
     assert np.allclose(aero.frequency_domain(wing, RHO).aero(np.array(0.0)), theo, rtol=0, atol=1e-12 * np.abs(theo).max())
+
+
+@pytest.mark.parametrize("states", [1, 6])
+def test_peters_uniform_wing_has_one_inflow_group_and_matches_peters_c(states):
+    """n * N inflow states; Q(k) equals Theodorsen strip theory with C(k) replaced by C_N(k)."""
+    from wingflutter.aero.peters import peters_circulation
+
+    wing = _uniform(2, 2)
+    aero = StripPeters(states=states)
+    assert aero.system(wing, RHO).n_states == 8 + 4 * states
+    k = 0.3
+    q_peters = aero.frequency_domain(wing, RHO).aero(np.array(k))
+    # Q is affine in C: Q(C) = Q(0) + C [Q(1) - Q(0)], so one Theodorsen evaluation pins it down.
+    theo = StripTheodorsen().frequency_domain(wing, RHO)
+    c_theo = complex(theodorsen(k))
+    q0 = StripQuasiSteady(apparent_mass=True).frequency_domain(wing, RHO).aero(np.array(k))
+    slope = (theo.aero(np.array(k)) - q0) / (c_theo - 1.0)
+    expected = q0 + (complex(peters_circulation(k, states)) - 1.0) * slope
+    assert np.allclose(q_peters, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
+
+
+@validation(kind="validation", source="Goland wing, Theodorsen strip theory (136.95 m/s here, 137.2 m/s published, "
+            "../shared/reference/benchmarks.md section 2); Peters' C_8(k) is within about 1e-3 of C(k) near k = 0.5",
+            tolerance="0.5 % against the Theodorsen strip result")
+def test_goland_peters_strip_flutter_speed_matches_theodorsen_strip():
+    from wingflutter.flutter.classify import Classifier
+    from wingflutter.solve.analysis import Flow
+    from wingflutter.solve.pk import PK
+    from wingflutter.solve.sweep import SpeedGrid
+
+    wing = _uniform(3, 3)
+    flow = Flow(density=RHO, grid=SpeedGrid(speed_min=100.0, speed_max=180.0, speed_step=2.0))
+    peters = PK().analyze(wing, StripPeters(states=8), flow, Classifier())
+    theodorsen_result = PK().analyze(wing, StripTheodorsen(), flow, Classifier())
+    assert peters.flutter_speed == pytest.approx(theodorsen_result.flutter_speed, rel=5e-3)
+    assert peters.flutter_frequency == pytest.approx(theodorsen_result.flutter_frequency, rel=5e-3)
 
 
 def test_semichord_groups_bin_a_tapered_wing():

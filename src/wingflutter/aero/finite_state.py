@@ -46,14 +46,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive, positive_int
-from wingflutter.aero.peters import peters_circulation, peters_matrices
+from wingflutter._validate import positive
+from wingflutter.aero.peters import check_states, peters_circulation, peters_matrices
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen import _FrequencyDomainModel
 from wingflutter.aero.theodorsen_function import JONES
 from wingflutter.solve.state_space import PolynomialSystem
-
-MAX_PETERS_STATES = 10
 
 
 def _downwash_vectors(b: float, a: float):
@@ -154,11 +152,7 @@ class Peters(_FiniteStateModel):
     name = "peters"
 
     def __post_init__(self) -> None:
-        n = positive_int("states", self.states)
-        if n > MAX_PETERS_STATES:
-            raise InputError(
-                f"states must be at most {MAX_PETERS_STATES} (Peters' expansion diverges beyond), got {self.states!r}"
-            )
+        check_states(self.states)
         positive("lift_slope", self.lift_slope)
 
     def circulation(self, k):

@@ -57,10 +57,20 @@ from math import factorial
 
 import numpy as np
 
-from wingflutter._validate import positive_int
+from wingflutter._validate import InputError, positive_int
 from wingflutter.aero.theodorsen_function import _real_array
 
-__all__ = ["peters_circulation", "peters_matrices"]
+__all__ = ["MAX_PETERS_STATES", "check_states", "peters_circulation", "peters_matrices"]
+
+MAX_PETERS_STATES = 10
+
+
+def check_states(states) -> int:
+    """``states`` as a validated inflow-state count N in [1, MAX_PETERS_STATES] (accuracy table above)."""
+    n = positive_int("states", states)
+    if n > MAX_PETERS_STATES:
+        raise InputError(f"states must be at most {MAX_PETERS_STATES} (Peters' expansion diverges beyond), got {states!r}")
+    return n
 
 
 def _b_coefficient(n: int, count: int) -> float:

@@ -18,9 +18,9 @@ Models
 ------
 :class:`StripSteady`, :class:`StripQuasiSteady`
     :math:`C(k) = 1`; polynomial state-space systems for the p-method (``system``).
-:class:`StripJones`
-    Finite-state: R. T. Jones's lag states per group of strips of equal semichord; a
-    state-space system for the p-method and the same model as Q(k) for p-k.
+:class:`StripJones`, :class:`StripPeters`
+    Finite-state: R. T. Jones's lag states or Peters' inflow states per group of strips of equal
+    semichord; a state-space system for the p-method and the same model as Q(k) for p-k.
 :class:`StripTheodorsen`
     Harmonic motion with Theodorsen's :math:`C(k)` evaluated at the **local** reduced frequency
     :math:`k_{loc}(y) = k\\, b(y)/b_{ref}` (``frequency_domain``, for the p-k and k methods), with
@@ -55,6 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter._validate import InputError, positive
+from wingflutter.aero.peters import check_states, peters_circulation, peters_matrices
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen_function import JONES, theodorsen
 from wingflutter.solve.frequency_domain import FrequencyDomainSystem
@@ -339,6 +340,11 @@ def semichord_groups(semichord: np.ndarray, b_ref: float, max_groups: int) -> tu
     return onehot @ b / onehot.sum(axis=1), onehot
 
 
+def _check_groups(groups) -> None:
+    if isinstance(groups, bool) or not isinstance(groups, int) or not 1 <= groups <= 64:
+        raise InputError(f"semichord_groups must be a whole number in [1, 64], got {groups!r}")
+
+
 @dataclass(frozen=True, kw_only=True)
 class StripJones(_StripModel):
     r"""Finite-state strip theory: R. T. Jones's lag states on every group of equal semichord.
@@ -380,9 +386,7 @@ class StripJones(_StripModel):
 
     def __post_init__(self) -> None:
         self._check_options()
-        groups = self.semichord_groups
-        if isinstance(groups, bool) or not isinstance(groups, int) or not 1 <= groups <= 64:
-            raise InputError(f"semichord_groups must be a whole number in [1, 64], got {groups!r}")
+        _check_groups(self.semichord_groups)
 
     def _grouped(self, wing, density):
         s = self.strip_matrices(wing, density, apparent_mass=True)
@@ -430,6 +434,96 @@ class StripJones(_StripModel):
         return {**super()._options(), "semichord_groups": self.semichord_groups}
 
 
+@dataclass(frozen=True, kw_only=True)
+class StripPeters(_StripModel):
+    r"""Finite-state strip theory: Peters' inflow states on every group of equal semichord.
+
+    Each strip's circulatory lift is Peters' finite-state inflow realisation (Peters,
+    Karunamoorthy & Cao, J. Aircraft 32(2), 1995; :mod:`wingflutter.aero.peters`),
+    :math:`A_p\dot\lambda + (U/b)\lambda = c_p\dot w`,
+    :math:`L_c = C_{Llpha}
+ho U b(w - 	frac12 b_p^T\lambda)`. As for :class:`StripJones`, the
+    filters of strips sharing one semichord are identical, so their projected inflows are
+    summed into one n x N block of states per group,
+    :math:`\Lambda_g = \sum_{j \in g} w_j \Psi_j^T (C_{Llpha}
+ho b_j e_j)\lambda_j^T`:
+
+    .. math::
+
+        \dot\Lambda_g^T = A_p^{-1}c_p\,(C_g\ddot q + U K_g\dot q)^T - rac{U}{b_g}A_p^{-1}\Lambda_g^T,
+        \qquad F_\lambda = 	frac12 U \sum_g \Lambda_g b_p,
+
+    with :math:`\ddot q` eliminated through the structural rows, which keeps the state matrix
+    quadratic in U. The state is :math:`x = [q, \dot q, \Lambda]` with ``n * groups * states``
+    inflow states; :meth:`frequency_domain` is the same model as Q(k) (Peters' :math:`C_N(k)`
+    per group), so p and p-k flutter points coincide.
+
+    Parameters
+    ----------
+    states : int
+        N, inflow states per strip (1 to 10, default 6).
+    lift_slope : float
+        Section lift slope a_0 [1/rad], default 2 pi.
+    finite_span : bool
+        Helmbold lift-slope correction (default False).
+    tip_loss : str
+        ``"none"`` (default) or ``"elliptic"``.
+    semichord_groups : int
+        Largest number of inflow groups (default 8).
+    """
+
+    states: int = 6
+    lift_slope: float = TWO_PI
+    finite_span: bool = False
+    tip_loss: str = "none"
+    semichord_groups: int = 8
+    name = "strip peters"
+
+    def __post_init__(self) -> None:
+        self._check_options()
+        _check_groups(self.semichord_groups)
+        check_states(self.states)
+
+    _grouped = StripJones._grouped
+
+    def system(self, wing, density: float) -> PolynomialSystem:
+        """p-method system, x = [q, qdot, Lambda_(g, k, m)] (class equations)."""
+        s, b_g, circ_d, circ_k = self._grouped(wing, density)
+        big_a, b_p, c_p, _ = peters_matrices(self.states)
+        a_inv = np.linalg.inv(big_a)
+        gain = a_inv @ c_p
+        n, groups, big_n = s.modal.n_dof, b_g.size, self.states
+        size = 2 * n + n * groups * big_n
+        a0, a1, a2 = (np.zeros((size, size)) for _ in range(3))
+        minv = np.linalg.inv(s.modal.mass + s.apparent_mass)
+        q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, size)
+        a0[q, qd] = np.eye(n)
+        a0[qd, q] = -minv @ s.modal.stiffness
+        a1[qd, qd] = -minv @ (s.noncirculatory_damping + circ_d.sum(axis=0))
+        a2[qd, q] = -minv @ circ_k.sum(axis=0)
+        # State (g, k, m) at 2n + (g n + k) N + m: inflow m of coordinate k's projection in group g.
+        a1[qd, z] = 0.5 * np.tile(np.kron(minv, b_p[None, :]), (1, groups))
+        rows = np.concatenate([np.kron(circ_d[g], gain[:, None]) for g in range(groups)])
+        for coefficient in (a0, a1, a2):
+            coefficient[z] += rows @ coefficient[qd]
+        a1[z, qd] += np.concatenate([np.kron(circ_k[g], gain[:, None]) for g in range(groups)])
+        a1[z, z] -= np.kron(np.diag(1.0 / b_g), np.kron(np.eye(n), a_inv))
+        return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=s.modal.dof_names, second_order=None, dof_scale=_dof_scale(wing))
+
+    def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
+        """Q(k) with Peters' C_N(k b_g / b_ref) per semichord group."""
+        s, b_g, circ_d, circ_k = self._grouped(wing, density)
+        ratio = b_g / wing.reference_semichord()
+
+        def circulation(k):
+            return peters_circulation(np.asarray(k, dtype=float)[..., None] * ratio, self.states)
+
+        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
+
+    def _options(self) -> dict:
+        return {**super()._options(), "states": self.states, "semichord_groups": self.semichord_groups}
+
+
 def _frequency_domain(wing, density, s: StripMatrices, circulation, circ_d, circ_k) -> FrequencyDomainSystem:
     b_ref = wing.reference_semichord()
     scale = -2.0 / float(density)
@@ -456,6 +550,7 @@ def _frequency_domain(wing, density, s: StripMatrices, circulation, circ_d, circ
 __all__ = [
     "StripJones",
     "StripMatrices",
+    "StripPeters",
     "StripQuasiSteady",
     "StripSteady",
     "StripTheodorsen",

@@ -196,20 +196,22 @@ def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6, red
     comparison; both are exact).
     """
     out = []
-    for u in _hopf_candidates(system, reduced=reduced):
-        found = _polished_hopf(system, float(u), tol)
+    candidates, window = _hopf_candidates(system, reduced=reduced)
+    for u in candidates:
+        found = _polished_hopf(system, float(u), tol, window)
         if found is not None:
             out.append(found)
     return out
 
 
-def _polished_hopf(system: PolynomialSystem, u: float, tol: float) -> tuple[float, float] | None:
+def _polished_hopf(system: PolynomialSystem, u: float, tol: float, window: float = 1e-3) -> tuple[float, float] | None:
     """A candidate speed u [m/s] refined to its Hopf point (U [m/s], omega [rad/s]), or None.
 
     The real part of the eigenvalue nearest the candidate's most neutral pair is driven to zero
-    by secant steps, or else bracketed within a relative 1e-8 to 1e-3 of u and its sign change
-    solved by Brent's method, to round-off: an ill-conditioned pencil (Peters' inflow model with 10 states) leaves its roots
-    some 1e-5 off. A candidate whose pair does not cross within 1e-3 is kept only if it is
+    by secant steps, or else bracketed within a relative 1e-8 up to ``window`` of u and its sign
+    change solved by Brent's method, to round-off: an ill-conditioned pencil leaves its roots off
+    (1e-5 for Peters' inflow model with 10 states, 3e-3 for a Peters strip wing with 8). A
+    candidate whose pair does not cross within the window is kept only if it is
     neutral to ``tol`` against the aerodynamic rates of the structural rows at u (a touching
     boundary); that scale, not |lambda|, rejects the round-off roots near U = 0, where every
     branch is close to its undamped still-air value.
@@ -234,14 +236,14 @@ def _polished_hopf(system: PolynomialSystem, u: float, tol: float) -> tuple[floa
     x0, s0, x1 = u, target.real, u * (1.0 + 1e-7)
     for _ in range(6):
         value = nearest(x1)
-        if abs(x1 - u) > 1e-3 * u:
+        if abs(x1 - u) > window * u:
             break
         if abs(value.real) <= 1e-14 * scale or abs(x1 - x0) <= 1e-13 * u:
             return float(x1), value.imag
         if value.real == s0:
             break
         x0, s0, x1 = x1, value.real, x1 - value.real * (x1 - x0) / (value.real - s0)
-    for delta in (1e-8, 1e-6, 1e-4, 1e-3):
+    for delta in [d for d in (1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 1e-1) if d <= window]:
         lo, hi = u * (1.0 - delta), u * (1.0 + delta)
         s_lo, s_hi = nearest(lo).real, nearest(hi).real
         if s_lo * s_hi <= 0.0:
@@ -270,11 +272,13 @@ def _zero_sum_pair(lam: np.ndarray, tol: float) -> complex | None:
     return complex(lam[i] if lam[i].imag > 0.0 else lam[j])
 
 
-def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> np.ndarray:
-    """Positive speeds U [m/s] at which two eigenvalues of A(U) sum to zero, ascending.
+def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> tuple[np.ndarray, float]:
+    """Positive speeds U [m/s] at which two eigenvalues of A(U) sum to zero, ascending, and the
+    relative window around them in which to polish them.
 
     The reduced-time pencil of the module docstring where the system has that form and the
-    shifted matrix is regular; otherwise the quadratic bialternate problem in U.
+    shifted matrix is regular; otherwise the quadratic bialternate problem in U. The window is
+    1e-3, or 0.1 where the shifted pencil's reciprocal condition number is below 1e-10.
     """
     # Round-off zeros are judged against the speed sqrt(|A0|/|A2|) at which the terms balance, not
     # against the largest root: a singular A2 gives near-infinite roots that would hide real ones.
@@ -287,12 +291,13 @@ def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> np.nd
         # 1e9 -> 3e2 for the Jones strip wing.
         _, (d, _) = scipy.linalg.matrix_balance(b0 + shift * b2, permute=False, separate=True)
         similarity = d[None, :] / d[:, None]
-        theta = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift)
-        if theta is not None:
+        found = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift)
+        if found is not None:
+            theta, rcond = found
             keep = (np.abs(theta.imag) <= ROOT_IMAG_TOL * np.abs(theta)) & (theta.real > 0.0)
-            return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance)
+            return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance), 1e-3 if rcond >= 1e-10 else 0.1
     ksum = bialternate_sum
-    return _positive_real(polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2)), zero=balance)
+    return _positive_real(polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2)), zero=balance), 1e-3
 
 
 def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray] | None:
@@ -328,8 +333,9 @@ def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray]
     return None
 
 
-def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> np.ndarray | None:
-    """All finite roots theta [s^2/m^2] of det(2B0 (.) I + theta 2B2 (.) I) = 0 (module docstring).
+def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> tuple[np.ndarray, float] | None:
+    """All finite roots theta [s^2/m^2] of det(2B0 (.) I + theta 2B2 (.) I) = 0 (module docstring),
+    and the reciprocal condition number (1-norm) of the shifted matrix C_s.
 
     Two shifts are tried (a root sitting exactly on the first makes C_s singular); None if the
     pencil is singular at both, as for a free plunge whose zero pair sums to zero at every speed.
@@ -341,14 +347,16 @@ def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> np.n
     unit = np.zeros((c0.shape[0], rows.size))
     unit[rows, np.arange(rows.size)] = 1.0
     for theta_s in (shift, -0.5 * shift):
-        lu, piv = scipy.linalg.lu_factor(c0 + theta_s * c2, check_finite=False)
+        shifted = c0 + theta_s * c2
+        lu, piv = scipy.linalg.lu_factor(shifted, check_finite=False)
         pivots = np.abs(np.diag(lu))
         if pivots.min() <= 1e-12 * pivots.max():
             continue
         mu = np.linalg.eigvals(c2[rows] @ scipy.linalg.lu_solve((lu, piv), unit, check_finite=False))
         # mu = 0 are the roots at theta = infinity (U = 0): the rank of C_2 is below its row count.
         mu = mu[np.abs(mu) > 1e-13 * max(float(np.max(np.abs(mu))), 1e-300)]
-        return theta_s - 1.0 / mu
+        rcond, _ = scipy.linalg.lapack.dgecon(lu, np.linalg.norm(shifted, 1), norm="1")
+        return theta_s - 1.0 / mu, float(rcond)
     return None
 
 

@@ -41,11 +41,12 @@ from wingflutter.structure.wing_model import Wing
 
 
 def _default_method(aero):
-    from wingflutter.aero.strip import StripJones
+    from wingflutter.aero.strip import StripJones, StripPeters
 
-    # Jones strip theory has a rational Q(k): p-k finds the p-method's flutter points exactly,
-    # without the Kronecker-sum boundary whose cost grows as the sixth power of the state count.
-    if hasattr(aero, "system") and not isinstance(aero, StripJones):
+    # Finite-state strip theory has a rational Q(k): p-k finds the p-method's flutter points
+    # exactly, without the lag-state sweep and bialternate boundary whose cost grows fast with
+    # the state count (n + n N per semichord group for Peters).
+    if hasattr(aero, "system") and not isinstance(aero, (StripJones, StripPeters)):
         from wingflutter.solve.p_method import PMethod
 
         return PMethod()
@@ -63,7 +64,7 @@ class WingMethod:
     method : object, optional
         ``PMethod``, ``PK`` or ``KMethod`` (anything with ``analyze(structure, aero, flow,
         classifier)``); default: p for the quasi-steady and steady strip models, p-k for
-        Theodorsen and Jones.
+        Theodorsen, Jones and Peters.
     """
 
     method: object = None
