@@ -86,3 +86,16 @@ def test_system_without_reduced_form_uses_the_companion_route():
     (u, w), = [p for p in kronecker_flutter_speeds(damped) if p[0] < 1e4][:1]
     lam = np.linalg.eigvals(damped.matrix(u))
     assert np.min(np.abs(lam - 1j * w)) <= 1e-7 * np.max(np.abs(lam)) and math.isfinite(u)
+
+
+def test_numerically_singular_pencil_falls_back_or_refuses(monkeypatch):
+    """Below MIN_RCOND small systems take the quadratic route; large ones refuse rather than guess."""
+    from wingflutter.flutter import boundary
+
+    system = SYSTEMS["jones section"]()
+    expected = kronecker_flutter_speeds(system)
+    monkeypatch.setattr(boundary, "MIN_RCOND", 1.0)
+    assert np.ravel(kronecker_flutter_speeds(system)) == pytest.approx(np.ravel(expected), rel=1e-10)
+    monkeypatch.setattr(boundary, "MAX_COMPANION_STATES", 4)
+    with pytest.raises(ValueError, match="numerically singular"):
+        kronecker_flutter_speeds(system)

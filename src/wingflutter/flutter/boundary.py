@@ -66,6 +66,11 @@ from wingflutter._validate import InputError
 from wingflutter.solve.state_space import PolynomialSystem, SecondOrderForm
 
 ROOT_IMAG_TOL = 1e-7
+# Below this reciprocal condition number the reduced-time pencil's roots are noise (Peters strip
+# theory with 10 inflow states reaches 3e-17); systems up to MAX_COMPANION_STATES then use the
+# quadratic route, larger ones have no exact boundary.
+MIN_RCOND = 1e-15
+MAX_COMPANION_STATES = 30
 
 
 @dataclass(frozen=True)
@@ -279,6 +284,12 @@ def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> tuple
     The reduced-time pencil of the module docstring where the system has that form and the
     shifted matrix is regular; otherwise the quadratic bialternate problem in U. The window is
     1e-3, or 0.1 where the shifted pencil's reciprocal condition number is below 1e-10.
+
+    Raises
+    ------
+    ValueError
+        If the pencil is numerically singular (reciprocal condition below ``MIN_RCOND``) and the
+        system is too large for the quadratic route.
     """
     # Round-off zeros are judged against the speed sqrt(|A0|/|A2|) at which the terms balance, not
     # against the largest root: a singular A2 gives near-infinite roots that would hide real ones.
@@ -292,7 +303,12 @@ def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> tuple
         _, (d, _) = scipy.linalg.matrix_balance(b0 + shift * b2, permute=False, separate=True)
         similarity = d[None, :] / d[:, None]
         found = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift)
-        if found is not None:
+        if found is not None and found[1] < MIN_RCOND and system.n_states > MAX_COMPANION_STATES:
+            raise ValueError(
+                f"exact flutter boundary not available: the bialternate pencil of this {system.n_states}-state system is "
+                f"numerically singular (reciprocal condition {found[1]:.1e}); use the sweep"
+            )
+        if found is not None and found[1] >= MIN_RCOND:
             theta, rcond = found
             keep = (np.abs(theta.imag) <= ROOT_IMAG_TOL * np.abs(theta)) & (theta.real > 0.0)
             return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance), 1e-3 if rcond >= 1e-10 else 0.1
