@@ -114,3 +114,47 @@ def test_peters_default_states_is_six():
 def test_aero_table_errors_name_the_key(table, message):
     with pytest.raises(InputError, match=message):
         aero_from_table(table)
+
+
+GOLAND_2X2 = """\
+[wing]
+planform = "rectangular"
+semi_span = 6.096
+chord = 1.8288
+elastic_axis = -0.34
+cg_offset = 0.2
+mass_per_span = 35.71
+pitch_inertia = 8.64
+bending_stiffness = 9.77e6
+torsional_stiffness = 0.987e6
+bending_modes = 2
+torsion_modes = 2
+
+[flow]
+density = 1.225
+speed_min = 100.0
+speed_max = 180.0
+speed_step = 4.0
+"""
+
+
+def test_compare_on_a_wing_case_runs_the_strip_models(tmp_path):
+    """Goland 2 + 2: Theodorsen p-k equals k; Jones and Peters within 1 % of Theodorsen (their C(k) errors)."""
+    case = tmp_path / "goland.toml"
+    case.write_text(GOLAND_2X2)
+    out = tmp_path / "out"
+    res = CliRunner().invoke(cli, ["compare", str(case), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    rows = {(r["model"], r["method"]): r for r in csv.DictReader(io.StringIO((out / "compare.csv").read_text()))}
+    assert list(rows) == [
+        ("strip steady", "p"), ("strip quasi-steady", "p"), ("strip quasi-steady + apparent mass", "p"), ("strip jones", "pk"),
+        ("strip peters (6 states)", "pk"), ("strip theodorsen", "pk"), ("strip theodorsen", "k"),
+    ]
+    speed = {key: float(r["flutter_speed_m_s"]) for key, r in rows.items() if r["flutter_speed_m_s"]}
+    theodorsen = speed[("strip theodorsen", "pk")]
+    assert 130.0 < theodorsen < 145.0
+    assert speed[("strip theodorsen", "k")] == pytest.approx(theodorsen, rel=1e-4)
+    assert speed[("strip jones", "pk")] == pytest.approx(theodorsen, rel=0.01)
+    assert speed[("strip peters (6 states)", "pk")] == pytest.approx(theodorsen, rel=0.01)
+    assert rows[("strip quasi-steady", "p")]["remarks"] == "unstable at speed_min"
+    assert (out / "compare_vg.png").stat().st_size > 10_000

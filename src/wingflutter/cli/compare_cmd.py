@@ -1,10 +1,13 @@
-"""``wingflutter compare``: every applicable aerodynamic model on one section case.
+"""``wingflutter compare``: every applicable aerodynamic model on one section or wing case.
 
-The case's section and flow are analysed with steady, quasi-steady (with and without apparent
-mass), R. T. Jones and Peters finite-state aerodynamics (p-method) and Theodorsen's exact theory
-(p-k and k methods). The case's ``lift_slope``, ``peters_states`` and p-k options are used where
-they apply. The table (Markdown and CSV) lists per model: flutter speed [m/s], frequency [Hz],
-U_F/(b omega_alpha), mechanism and divergence speed [m/s].
+A ``[section]`` case is analysed with steady, quasi-steady (with and without apparent mass),
+R. T. Jones and Peters finite-state aerodynamics (p-method) and Theodorsen's exact theory (p-k
+and k methods). A ``[wing]`` case gets the strip-theory versions of the same models; its
+finite-state models use p-k, whose flutter points equal the p-method's for their rational C(k)
+at a fraction of the cost. The case's ``lift_slope``, ``peters_states``, p-k options and (wings)
+``finite_span`` and ``tip_loss`` are used where they apply. The table (Markdown and CSV) lists
+per model: flutter speed [m/s], frequency [Hz], U_F/(b omega_alpha), mechanism and divergence
+speed [m/s].
 """
 
 from __future__ import annotations
@@ -16,7 +19,6 @@ from pathlib import Path
 
 import click
 
-from wingflutter._validate import InputError
 from wingflutter.cli.common import input_errors
 from wingflutter.io.case import load_case
 from wingflutter.structure.section import TypicalSection
@@ -46,6 +48,8 @@ def comparison_models(case):
     slope = {"lift_slope": float(raw["lift_slope"])} if "lift_slope" in raw else {}
     pk_options = {k: raw[k] for k in ("tolerance", "max_iterations") if k in raw}
     states = int(raw.get("peters_states", 6))
+    if not isinstance(case.structure, TypicalSection):
+        return _wing_models(raw, slope, pk_options, states)
     p = PMethod()
     return [
         ("steady", "p", Steady(**slope), p),
@@ -55,6 +59,27 @@ def comparison_models(case):
         (f"peters ({states} states)", "p", Peters(states=states, **slope), p),
         ("theodorsen", "pk", Theodorsen(**slope), PK(**pk_options)),
         ("theodorsen", "k", Theodorsen(**slope), KMethod()),
+    ]
+
+
+def _wing_models(raw: dict, slope: dict, pk_options: dict, states: int):
+    """:func:`comparison_models` of a ``[wing]`` case: strip theory, each model with its method."""
+    from wingflutter.aero.strip import StripJones, StripPeters, StripQuasiSteady, StripSteady, StripTheodorsen
+    from wingflutter.solve.k_method import KMethod
+    from wingflutter.solve.p_method import PMethod
+    from wingflutter.solve.pk import PK
+    from wingflutter.solve.wing_analysis import WingMethod
+
+    options = {**slope, **{k: raw[k] for k in ("finite_span", "tip_loss") if k in raw}}
+    p, pk, k = (WingMethod(method=m) for m in (PMethod(), PK(**pk_options), KMethod()))
+    return [
+        ("strip steady", "p", StripSteady(**options), p),
+        ("strip quasi-steady", "p", StripQuasiSteady(**options), p),
+        ("strip quasi-steady + apparent mass", "p", StripQuasiSteady(apparent_mass=True, **options), p),
+        ("strip jones", "pk", StripJones(**options), pk),
+        (f"strip peters ({states} states)", "pk", StripPeters(states=states, **options), pk),
+        ("strip theodorsen", "pk", StripTheodorsen(**options), pk),
+        ("strip theodorsen", "k", StripTheodorsen(**options), k),
     ]
 
 
@@ -79,8 +104,11 @@ def table_rows(rows) -> list[dict]:
         remarks = []
         if result.unstable_from_zero:
             remarks.append("unstable from U -> 0+")
+        if any(n.startswith("unstable at the lowest speed of the envelope") for n in result.notes):
+            remarks.append("unstable at speed_min")
         if result.model.get("converged") is False:
-            remarks.append(f"p-k not converged at {result.model.get('unconverged_points', 0)} points")
+            above = any("all above the flutter speed" in n for n in result.notes)
+            remarks.append(f"p-k not converged at {result.model.get('unconverged_points', 0)} points" + (", all above U_F" if above else ""))
         if result.flutter_speed is None and any("no flutter speed is reported" in n for n in result.notes):
             remarks.append("flutter speed withheld")
         out.append({
@@ -120,10 +148,8 @@ def csv_table(rows) -> str:
               help="Folder for compare.md, compare.csv and compare_vg.png.")
 @input_errors
 def compare_command(case_file: Path, out: Path | None) -> None:
-    """Run every applicable aerodynamic model on the section case in CASE_FILE and tabulate them."""
+    """Run every applicable aerodynamic model on the section or wing case in CASE_FILE and tabulate them."""
     case = load_case(case_file)
-    if not isinstance(case.structure, TypicalSection):
-        raise InputError("wingflutter compare takes a [section] case; run wingflutter solve for a [wing] case")
     rows = run_comparison(case)
     text = markdown_table(rows)
     click.echo(f"case: {case_file}\n")
