@@ -100,15 +100,21 @@ def tracking_mismatch(system, coarse_speeds: np.ndarray, refine: int = 50) -> fl
     """
     fine_speeds = np.linspace(coarse_speeds[0], coarse_speeds[-1], (coarse_speeds.size - 1) * refine + 1)
     coarse = eigen_sweep(system, coarse_speeds).eigenvalues
-    fine = eigen_sweep(system, fine_speeds).eigenvalues[::refine]
+    every = eigen_sweep(system, fine_speeds).eigenvalues
+    fine = every[::refine]
     scale = np.max(np.abs(fine), axis=1, keepdims=True)
     # Where a pair meets on the real axis and splits, which real root continues which branch is
     # a convention, not a swap; so is the split of two undamped branches that coalesce, and the
     # labelling of a repeated eigenvalue. Compare from the first speed free of such an event
-    # (repeated eigenvalues at U = 0) up to the next one.
-    event = np.any(np.abs(fine.imag) <= 1e-6 * scale, axis=1)
-    gaps = np.where(np.eye(fine.shape[1], dtype=bool), np.inf, np.abs(fine.imag[:, :, None] - fine.imag[:, None, :]))
-    event |= np.any(gaps <= 1e-6 * scale[:, :, None], axis=(1, 2))
+    # (repeated eigenvalues at U = 0) up to the next one. Events are looked for at every fine
+    # speed: a flutter bubble narrower than a coarse step is such an event too, and a coarse
+    # speed is flagged if one happened since the previous coarse speed.
+    fine_scale = np.max(np.abs(every), axis=1, keepdims=True)
+    at_fine = np.any(np.abs(every.imag) <= 1e-6 * fine_scale, axis=1)
+    gaps = np.where(np.eye(every.shape[1], dtype=bool), np.inf, np.abs(every.imag[:, :, None] - every.imag[:, None, :]))
+    at_fine |= np.any(gaps <= 1e-6 * fine_scale[:, :, None], axis=(1, 2))
+    event = at_fine[::refine].copy()
+    event[1:] |= at_fine[1:].reshape(-1, refine).any(axis=1)
     first = int(np.argmin(event)) if not np.all(event) else 0
     later = np.flatnonzero(event[first:])
     stop = first + int(later[0]) if later.size else fine.shape[0]

@@ -230,3 +230,23 @@ def test_onset_from_zero_is_at_zero_speed_whatever_the_round_off(density):
     result = analyze(section, aero=QuasiSteady(apparent_mass=True),
                      flow=Flow(density=density, grid=SpeedGrid(speed_max=4 * math.sqrt(149.0), speed_step=math.sqrt(149.0) / 100)))
     assert result.crossings[0].speed == 0.0 and result.crossings[0].direction == 1
+
+
+ONE_WAY_CROSSING = dict(mass_ratio=2.0, frequency_ratio=0.5625, elastic_axis=0.0, cg_offset=0.0, radius_of_gyration_squared=0.5625)
+
+
+@validation(kind="edge case", source="regression (deep randomised run): x_alpha = a = 0, steady: the pitch branch falling through the "
+            "constant plunge frequency swapped with it where the crossing fell in the first sub-step of a refined step",
+            tolerance="coarse branches equal a 50x finer reference to 1e-6 of the largest |lambda|; plunge stays at omega_h (1e-9)")
+def test_one_way_coupled_crossing_in_a_first_sub_step():
+    """mu = 2, omega_h / omega_alpha = 0.5625, r^2 = 0.5625, 101 speeds to 4 sqrt(mu): plunge and pitch keep their branches."""
+    import numpy as np
+
+    from hardening_support import tracking_mismatch
+    from wingflutter.solve.sweep import eigen_sweep
+
+    system = Steady().system(nondim(**ONE_WAY_CROSSING), 1.0)
+    speeds = np.linspace(0.0, 4.0 * math.sqrt(2.0), 101)
+    assert tracking_mismatch(system, speeds) <= 1e-6
+    plunge = eigen_sweep(system, speeds).frequency[:, 0]
+    assert plunge == pytest.approx(np.full(speeds.size, 0.5625), rel=1e-9)

@@ -424,6 +424,12 @@ def separation_ratio(c: Coefficients, u):
     quartic does not have two complex pairs (a real branch has zero frequency, which the p-method
     excludes from the coalescence).
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        # Degenerate magnitudes (mu ~ 1e-112) overflow; such speeds count as not two pairs (inf).
+        return _separation_ratio(c, u)
+
+
+def _separation_ratio(c: Coefficients, u):
     w = u * u
     a4 = c.a4[:, None]
     big_a = u * c.d3[:, None] / a4
@@ -438,17 +444,16 @@ def separation_ratio(c: Coefficients, u):
     # Powers written as products: numpy's float power of negative bases is ~50x slower.
     p = -pp / 3.0 - 4.0 * r_
     q = (16.0 / 27.0) * pp * p_ - (2.0 / 3.0) * p_ * (pp - 4.0 * r_) - q_ * q_
-    with np.errstate(invalid="ignore", divide="ignore"):
-        real3 = (p < 0.0) & (4.0 * p * p * p + 27.0 * q * q <= 0.0)
-        neg_p3 = np.where(real3, -p / 3.0, np.nan)
-        root = np.sqrt(neg_p3)
-        theta = np.arccos(np.clip(-0.5 * q / (neg_p3 * root), -1.0, 1.0)) / 3.0
-        amp = 2.0 * root
-        shift = (2.0 / 3.0) * p_
-        middle = amp * np.cos(theta - 2.0 * math.pi / 3.0) - shift
-        small = amp * np.cos(theta - 4.0 * math.pi / 3.0) - shift
-        g = middle / small
-        ok = real3 & (small < 0.0) & (middle <= 0.0) & (g < 1.0 - FREQUENCY_FLOOR)
+    real3 = (p < 0.0) & (4.0 * p * p * p + 27.0 * q * q <= 0.0)
+    neg_p3 = np.where(real3, -p / 3.0, np.nan)
+    root = np.sqrt(neg_p3)
+    theta = np.arccos(np.clip(-0.5 * q / (neg_p3 * root), -1.0, 1.0)) / 3.0
+    amp = 2.0 * root
+    shift = (2.0 / 3.0) * p_
+    middle = amp * np.cos(theta - 2.0 * math.pi / 3.0) - shift
+    small = amp * np.cos(theta - 4.0 * math.pi / 3.0) - shift
+    g = middle / small
+    ok = real3 & (small < 0.0) & (middle <= 0.0) & (g < 1.0 - FREQUENCY_FLOOR)
     return np.where(ok, np.maximum(g, 0.0), np.inf)
 
 
@@ -460,10 +465,10 @@ def frequency_crossing(c: Coefficients, lo, hi):
     biquadratic, :math:`y^4 + P y^2 + R`, and the frequencies (rather than the dampings) coincide
     when its roots :math:`y^2` are complex: :math:`P^2 - 4R < 0`.
     """
-    al = c.d3 / c.a4
-    b0, b2 = c.e0 / c.a4, c.e2 / c.a4
-    g1, g3 = c.f1 / c.a4, c.f3 / c.a4
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        al = c.d3 / c.a4
+        b0, b2 = c.e0 / c.a4, c.e2 / c.a4
+        g1, g3 = c.f1 / c.a4, c.f3 / c.a4
         w = -(g1 - 0.5 * al * b0) / (g3 - 0.5 * al * b2 + 0.125 * al * al * al)
         p_ = b0 + b2 * w - 0.375 * al * al * w
         d = (c.g0 + w * (c.g2 + w * c.g4)) / c.a4

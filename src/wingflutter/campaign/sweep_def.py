@@ -176,9 +176,18 @@ def _check_key(key: str) -> None:
         raise InputError(f"unknown sweep key '{key}'{hint}; sweepable keys: {', '.join(SWEEPABLE)}")
 
 
+def _finite(value) -> bool:
+    """True for a number that is a finite float (TOML integers may exceed the float range)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    if isinstance(value, int):
+        return -1e308 < value < 1e308
+    return math.isfinite(value)
+
+
 def _num(key: str, spec: dict, name: str) -> float:
     value = spec.get(name)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not _finite(value):
         raise InputError(f"sweep.{key}.{name} must be a finite number, got {value!r}")
     return float(value)
 
@@ -252,7 +261,7 @@ def list_values(key: str, values: list) -> np.ndarray:
     if not values or len(values) > MAX_LIST:
         raise InputError(f"sweep.{key} must list between 1 and {MAX_LIST:,} values, got {len(values)}")
     for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        if not _finite(v):
             raise InputError(f"sweep.{key} must list finite numbers, got {v!r}")
     return np.asarray(values, dtype=float)
 
@@ -347,7 +356,8 @@ def _base_number(base: dict, table: str, name: str):
     value = base.get(table, {}).get(name) if isinstance(base.get(table), dict) else None
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if not _finite(value):
+        # Marks the designs invalid; case_from_dict gives their message.
         return np.nan
     return float(value)
 
@@ -384,7 +394,12 @@ def design_arrays(definition: SweepDefinition, start: int, stop: int) -> tuple[d
     with np.errstate(all="ignore"):
         rho = get("flow", "density", 1.225)
         if "planform_section" in definition.base:
-            section, bad = planform_designs.planform_section_fields(definition.base["planform_section"], swept, n, get)
+            table = _finite_sub_tables(definition.base["planform_section"])
+            section, bad = planform_designs.planform_section_fields(table, swept, n, get)
+            # As io.planform_case: both uncoupled frequencies finite and positive.
+            for spring, inertia in (("plunge_stiffness", "mass_per_span"), ("pitch_stiffness", "pitch_inertia")):
+                omega = np.sqrt(section[spring] / section[inertia])
+                bad |= ~np.isfinite(omega) | ~(omega > 0)
         else:
             section, bad = _section_fields(get, rho)
         lo, hi, step = get("flow", "speed_min", 0.0), get("flow", "speed_max", 250.0), get("flow", "speed_step", 0.1)
@@ -401,6 +416,22 @@ def design_arrays(definition: SweepDefinition, start: int, stop: int) -> tuple[d
     if np.any(bad):
         arrays = {k: np.where(bad, placeholder[k], v) for k, v in arrays.items()}
     return arrays, bad
+
+
+def _finite_sub_tables(table: dict) -> dict:
+    """``[planform_section]`` with NaN for every sub-table integer beyond the float range.
+
+    The per-kind sub-tables are converted with ``float`` per planform, which would raise
+    OverflowError for such an integer; NaN marks those designs invalid instead, and
+    :func:`case_from_dict` gives their message.
+    """
+    out = dict(table)
+    for kind in planform_designs.PLANFORM_KINDS:
+        sub = table.get(kind)
+        if isinstance(sub, dict):
+            out[kind] = {k: math.nan if isinstance(v, int) and not isinstance(v, bool) and not _finite(v) else v
+                         for k, v in sub.items()}
+    return out
 
 
 def _section_fields(get, rho) -> tuple[dict, np.ndarray]:

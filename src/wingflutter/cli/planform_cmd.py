@@ -2,11 +2,41 @@
 
 from __future__ import annotations
 
+import math
+import os
 from pathlib import Path
 
 import click
 
 from wingflutter.cli.common import input_errors
+
+
+def check_options(speed_step: float, aspect_ratios: tuple[float, ...]) -> None:
+    """Refuse NaN options, which click's range checks let through (every comparison with NaN is false)."""
+    from wingflutter._validate import InputError
+
+    if not math.isfinite(speed_step):
+        raise InputError(f"--speed-step must be a finite speed step [m/s], got {speed_step!r}")
+    for value in aspect_ratios:
+        if not math.isfinite(value):
+            raise InputError(f"--aspect-ratio must be a finite aspect ratio, got {value!r}")
+
+
+def check_writable(out: Path) -> None:
+    """Refuse an ``--out`` that cannot be created, before minutes of computing, without creating it.
+
+    The nearest existing ancestor of ``out`` must be a folder this process may write into
+    (``out`` itself, when it exists, must be a folder).
+    """
+    from wingflutter._validate import InputError
+
+    folder = Path(out).absolute()
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise InputError(f"cannot write {out}: {folder} is not a directory")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"cannot write {out}: permission denied in {folder}")
 
 
 @click.command("planform-study")
@@ -21,6 +51,8 @@ def planform_command(out: Path, speed_step: float, aspect_ratios: tuple[float, .
     """Rectangular vs trapezoidal vs elliptical wings at matched area and aspect ratio (strip theory)."""
     from wingflutter.campaign.planform_study import ASPECT_RATIOS, run_study, table_markdown, write_study
 
+    check_options(speed_step, aspect_ratios)
+    check_writable(out)
     rows = run_study(speed_step=speed_step, aspect_ratios=aspect_ratios or ASPECT_RATIOS)
     click.echo(table_markdown(rows), nl=False)
     for path in write_study(rows, out):

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import click
+import numpy as np
 
 from wingflutter.cli.common import fmt, input_errors
 
@@ -16,9 +17,20 @@ MAP_NAME = "flutter_map.png"
 
 
 def map_axes(definition) -> tuple[str, str] | None:
-    """(x, y) of the automatic map: exactly two numeric swept keys (besides a planform key), else None."""
+    """(x, y) of the automatic map: exactly two numeric swept keys (besides a planform key), each
+    taking at least two distinct values, else None."""
     keys = definition.numeric_keys
-    return (keys[0], keys[1]) if len(keys) == 2 else None
+    if len(keys) != 2 or min(distinct_values(definition, key) for key in keys) < 2:
+        return None
+    return keys[0], keys[1]
+
+
+def distinct_values(definition, key: str) -> int:
+    """Number of distinct values of swept ``key`` (a list such as [0.5, 0.5] spans no map axis)."""
+    for axis in definition.axes:
+        if key in axis.keys:
+            return int(np.unique(axis.values[:, axis.keys.index(key)].astype(float)).size)
+    return 0
 
 
 def write_map(definition, table_path: Path, out: Path) -> Path | None:
@@ -31,6 +43,48 @@ def write_map(definition, table_path: Path, out: Path) -> Path | None:
     if axes is None or definition.size > MAP_MAX_DESIGNS:
         return None
     return save_figure_atomic(plot_flutter_map(read_results(table_path), *axes), out / MAP_NAME)
+
+
+def check_options(chunk_size: int | None, workers: int | None) -> None:
+    """Refuse a ``--chunk-size`` or ``--workers`` out of range before anything is read or written."""
+    from wingflutter._validate import InputError
+    from wingflutter.campaign.runner import MAX_CHUNK_SIZE
+
+    if chunk_size is not None and not 1 <= chunk_size <= MAX_CHUNK_SIZE:
+        raise InputError(f"--chunk-size must be a whole number of designs in [1, {MAX_CHUNK_SIZE:,}] "
+                         f"(memory grows with it), got {chunk_size}")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
+
+
+class Progress:
+    """Progress bar of the designs on stderr, drawn only on a terminal and from the first finished chunk.
+
+    Off a terminal (a pipe, a log file) click's bar writes just its label, which would put a
+    second line beside an error message; opened lazily, a bar never precedes the errors found
+    before any chunk is computed (an ``--out`` below a file, a refused ``--resume``).
+    """
+
+    def __init__(self, length: int) -> None:
+        self.length = length
+        self.stream = click.get_text_stream("stderr")
+        self.bar = None
+
+    def update(self, designs: int) -> None:
+        """Advance by ``designs`` finished designs."""
+        if self.bar is None:
+            if not self.stream.isatty():
+                return
+            self.bar = click.progressbar(length=self.length, label="designs", show_pos=True, file=self.stream)
+            self.bar.__enter__()
+        self.bar.update(designs)
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
 
 
 def summary_lines(summary, definition) -> list[str]:
@@ -82,11 +136,11 @@ def sweep_command(sweep_file: Path, out: Path, fmt_name: str, scheduler, resume:
 
     if local and scheduler is not None:
         raise InputError("give --local or --scheduler, not both")
+    check_options(chunk_size, workers)
     check_format(fmt_name)
     definition = load_sweep(sweep_file)
     try:
-        with click.progressbar(length=definition.size, label="designs", show_pos=True,
-                               file=click.get_text_stream("stderr")) as bar:
+        with Progress(definition.size) as bar:
             summary = run_sweep(definition, out, fmt=fmt_name, chunk_size=chunk_size, resume=resume, local=local,
                                 scheduler=scheduler, n_workers=workers, progress=bar.update)
     except KeyboardInterrupt:
@@ -97,6 +151,12 @@ def sweep_command(sweep_file: Path, out: Path, fmt_name: str, scheduler, resume:
     for line in summary_lines(summary, definition):
         click.echo(line)
     if map_axes(definition) is not None:
-        figure = write_map(definition, summary.table, out)
+        try:
+            figure = write_map(definition, summary.table, out)
+        except (ValueError, RuntimeError) as exc:
+            # The results are complete; a map matplotlib cannot contour (collinear or coincident
+            # designs) is a convenience lost, not a failed sweep.
+            click.echo(f"map skipped: the designs cannot be contoured ({' '.join(str(exc).split())})")
+            return
         click.echo(f"wrote {figure}" if figure else
                    f"map skipped: {definition.size:,} designs is more than the {MAP_MAX_DESIGNS:,} drawn automatically")

@@ -55,6 +55,7 @@ with :math:`w = D v`.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -364,7 +365,10 @@ def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> tupl
     unit[rows, np.arange(rows.size)] = 1.0
     for theta_s in (shift, -0.5 * shift):
         shifted = c0 + theta_s * c2
-        lu, piv = scipy.linalg.lu_factor(shifted, check_finite=False)
+        with warnings.catch_warnings():
+            # A singular factor is detected from the pivots below; its warning is no news.
+            warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+            lu, piv = scipy.linalg.lu_factor(shifted, check_finite=False)
         pivots = np.abs(np.diag(lu))
         if pivots.min() <= 1e-12 * pivots.max():
             continue

@@ -945,8 +945,38 @@ def planform_from_dict(kind: str, **kwargs) -> Planform:
     if key not in PLANFORM_KINDS:
         raise unknown_name_error(kind, PLANFORM_KINDS, "planform kind")
     cls = PLANFORM_KINDS[key]
-    accepted = set(inspect.signature(cls.from_inputs).parameters)
+    parameters = inspect.signature(cls.from_inputs).parameters
+    accepted = set(parameters)
     for name in kwargs:
         if name not in accepted:
             raise unknown_name_error(name, accepted, f"{key} planform input")
-    return cls.from_inputs(**kwargs)
+    # Inputs without a default (the chord table of a tabulated planform) cannot be derived.
+    needed = [name for name, p in parameters.items() if p.default is inspect.Parameter.empty]
+    missing = [name for name in needed if name not in kwargs]
+    if missing:
+        raise InputError(
+            f"missing {key} planform input {', '.join(repr(m) for m in missing)}: "
+            f"a {key} planform needs {' and '.join(needed)}"
+        )
+    planform = cls.from_inputs(**kwargs)
+    _check_float_range(planform)
+    return planform
+
+
+def _check_float_range(planform: Planform) -> None:
+    """Refuse a planform whose reference quantities leave the normal floating-point range.
+
+    Every input may be finite and positive while ``S = 2 b c`` [m^2] underflows (``c = 1e-320`` m)
+    or ``AR = (2 b)^2 / S`` [-] overflows; the analyses divide by them.
+    """
+    values = {}
+    for name in ("area", "aspect_ratio", "mean_aerodynamic_chord"):
+        try:
+            with np.errstate(all="ignore"):
+                values[name] = float(getattr(planform, name))
+        except (ZeroDivisionError, OverflowError):
+            values[name] = math.nan
+    bad = {k: v for k, v in values.items() if not (math.isfinite(v) and v >= np.finfo(float).tiny)}
+    if bad:
+        shown = ", ".join(f"{k} = {format_quantity(k, float(v))}" for k, v in bad.items())
+        raise InputError(f"{planform.basis_phrase()} {shown}: outside the floating-point range of the analysis")

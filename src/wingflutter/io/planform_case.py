@@ -35,6 +35,8 @@ and in a sub-table.
 
 from __future__ import annotations
 
+import math
+
 from wingflutter._validate import InputError, numerical_range
 from wingflutter.io.case import Case, aero_from_table, check_keys, flow_from_table, number, suggest
 from wingflutter.structure.from_wing import PAPER_RADIUS_OF_GYRATION_SQUARED, section_from_planform
@@ -125,12 +127,31 @@ def section_from_planform_table(table: dict):
     try:
         stiffness = Flexible(bending_stiffness=props["bending_stiffness"],
                              torsional_stiffness=props["torsional_stiffness"], mapping=mapping)
-        return section_from_planform(
+        section = section_from_planform(
             {"kind": kind, **geometry}, wing_loading=props["wing_loading"], elastic_axis=props["elastic_axis"],
             cg_offset=props["cg_offset"], stiffness=stiffness,
             radius_of_gyration_squared=props.get("radius_of_gyration_squared", PAPER_RADIUS_OF_GYRATION_SQUARED))
     except InputError as exc:
         raise InputError(f"{WHERE} ({kind}): {exc}") from None
+    _check_frequencies(section, props, kind)
+    return section
+
+
+def _check_frequencies(section, props: dict, kind: str) -> None:
+    """Refuse a derived section whose frequencies left the floating-point range.
+
+    With EI, GJ > 0 both springs are positive, so :math:`\\omega_h = \\sqrt{k_h/m}` and
+    :math:`\\omega_\\alpha = \\sqrt{k_\\alpha/I_\\alpha}` [rad/s] must be finite and positive;
+    plain float arithmetic turns a subnormal mass (W/S = 1e-320 kg/m^2) into an infinite
+    frequency, or a subnormal spring into a zero one, without any floating-point exception.
+    """
+    omega_h, omega_a = section.plunge_frequency, section.pitch_frequency
+    if all(math.isfinite(w) and w > 0.0 for w in (omega_h, omega_a)):
+        return
+    given = ", ".join(f"{k} = {props[k]!r}" for k in ("wing_loading", "bending_stiffness", "torsional_stiffness"))
+    raise InputError(f"{WHERE} ({kind}): {given} give mass_per_span = {section.mass_per_span:.4g} kg/m, "
+                     f"pitch_inertia = {section.pitch_inertia:.4g} kg m^2/m and frequencies omega_h = {omega_h:.4g}, "
+                     f"omega_alpha = {omega_a:.4g} rad/s: outside the floating-point range of the analysis")
 
 
 def planform_case_from_dict(data: dict) -> Case:
@@ -142,7 +163,9 @@ def planform_case_from_dict(data: dict) -> Case:
         if name in data and not isinstance(data[name], dict):
             raise InputError(f"[{name}] must be a table, got {data[name]!r}")
     flow = flow_from_table(data.get("flow", {}))
-    with numerical_range(f"[{WHERE}]"):
-        structure = section_from_planform_table(data[WHERE])
+    table = data[WHERE]
+    given = ", ".join(f"{k} = {v!r}" for k, v in table.items() if not isinstance(v, (dict, list)))
+    with numerical_range(f"[{WHERE}] ({given})"):
+        structure = section_from_planform_table(table)
     aero, method, classifier = aero_from_table(data.get("aero", {}))
     return Case(structure=structure, flow=flow, aero=aero, method=method, classifier=classifier, raw=data)

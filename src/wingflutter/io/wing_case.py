@@ -28,7 +28,7 @@ also computes the Kronecker-sum boundary, whose cost grows fast with the state c
 
 from __future__ import annotations
 
-from wingflutter._validate import InputError
+from wingflutter._validate import InputError, numerical_range
 from wingflutter.aero.strip import TIP_LOSS_LAWS, StripJones, StripQuasiSteady, StripSteady, StripTheodorsen
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import planform_from_dict
@@ -209,6 +209,12 @@ def _method(name: str):
     return KMethod()
 
 
+def _given(table: dict) -> str:
+    """The ``[wing]`` inputs as ``key = value`` text, tables abbreviated (for range errors)."""
+    return ", ".join(f"{k} = {'{...}' if isinstance(v, dict) else '[...]' if isinstance(v, list) else repr(v)}"
+                     for k, v in table.items())
+
+
 def wing_case_from_dict(data: dict) -> Case:
     """Validate the tables of a wing case and build its :class:`~wingflutter.io.case.Case`."""
     if "section" in data:
@@ -218,7 +224,9 @@ def wing_case_from_dict(data: dict) -> Case:
         if name in data and not isinstance(data[name], dict):
             raise InputError(f"[{name}] must be a table, got {data[name]!r}")
     flow = flow_from_table(data.get("flow", {}))
-    wing = wing_from_table(data["wing"])
+    # Each number may be finite and the beam still overflow (EI / (m L^4) with L = 1e-100 m).
+    with numerical_range(f"[wing] ({_given(data['wing'])})"):
+        wing = wing_from_table(data["wing"])
     aero, method, classifier = wing_aero_from_table(data.get("aero", {}))
     return Case(structure=wing, flow=flow, aero=aero, method=method, classifier=classifier, raw=data)
 

@@ -3,7 +3,10 @@
 At every speed of the grid the eigenvalues :math:`\\lambda = \\sigma + i\\omega` of
 :math:`A(U)` (see :mod:`wingflutter.solve.state_space`) are computed, all speeds in one batched
 :func:`numpy.linalg.eig` call, and the branches are tracked by eigenvector correlation
-(:mod:`wingflutter.solve.tracking`).
+(:mod:`wingflutter.solve.tracking`). Where the correlation cannot decide, the tracker pairs by the
+eigenvalue derivatives :math:`d\\lambda/dU` [1/m] computed here, only at those few speeds:
+implicit differentiation of :math:`\\det Z(\\lambda, U)` for two degrees of freedom, first-order
+perturbation with left and right eigenvectors otherwise.
 
 Sign conventions: :math:`\\sigma` [1/s] is the real part, positive = growing = unstable;
 :math:`\\omega` [rad/s] the imaginary part; the NASTRAN-style damping is
@@ -22,6 +25,11 @@ from wingflutter.solve.tracking import correlation_vectors, shape_vectors, track
 
 MAX_GRID_POINTS = 2_000_000
 MAX_SWEEP_BYTES = 2 * 1024**3
+# Two eigenvalues closer than this, relative to the largest |lambda|, are one double root (a
+# crossing on that very speed; round-off splits a defective pair by about sqrt(eps)), and the
+# relative speed step to the one-sided difference that separates its two branches.
+DOUBLE_ROOT = 1e-6
+SPLIT_STEP = 1e-5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -142,7 +150,10 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
             lam = np.linalg.eigvals(system.matrix(at))
             return lam, shape_vectors(lam, _mode_shapes_2dof(system.second_order, at, lam))
 
-        order = track_shapes(values, shapes, speeds=speeds, solve=solve)
+        def slope(at, lam):
+            return _split_double_roots(system, at, lam, _slopes_2dof(system.second_order, at, lam))
+
+        order = track_shapes(values, shapes, speeds=speeds, solve=solve, slope=slope)
         content = np.ones(values.shape[1])
     else:
         values, vectors = np.linalg.eig(system.matrix(speeds))
@@ -151,7 +162,10 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
             lam, vec = np.linalg.eig(system.matrix(at))
             return lam, correlation_vectors(lam, vec, system.n_dof)
 
-        order = track(values, vectors, system.n_dof, speeds=speeds, solve=solve)
+        def slope(at, lam):
+            return _split_double_roots(system, at, lam, _slopes(system, at, lam))
+
+        order = track(values, vectors, system.n_dof, speeds=speeds, solve=solve, slope=slope)
         content = _structural_content(values[0], vectors[0], system.n_dof)[order[0]]
         shapes = vectors[:, : system.n_dof, :]
         norm = np.linalg.norm(shapes, axis=1, keepdims=True)
@@ -192,6 +206,87 @@ def _mode_shapes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarra
     norm = np.sqrt(np.abs(first) ** 2 + np.abs(second) ** 2)
     norm = np.where(norm > 0.0, norm, 1.0)
     return np.stack([first / norm, second / norm], axis=-2)
+
+
+def _slopes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
+    r"""Derivatives :math:`d\lambda/dU` [1/m] of eigenvalues (K, n) at speeds (K,) [m/s], 2-DOF system.
+
+    Each eigenvalue is a root of :math:`\det Z(\lambda, U) = 0`, with Z as in
+    :func:`_mode_shapes_2dof`, so by implicit differentiation
+    :math:`d\lambda/dU = -(\partial_U \det Z)/(\partial_\lambda \det Z)`, where
+    :math:`\partial_U Z = C\lambda + 2UK_a` and :math:`\partial_\lambda Z = 2M\lambda + UC`.
+    Infinite or NaN at a double root (a defective matrix).
+    """
+    lam = values
+    u = speeds[:, None]
+
+    def entries(i, j):
+        z = form.mass[i, j] * lam * lam + (u * form.damping[i, j]) * lam + (form.stiffness[i, j] + u * u * form.aero_stiffness[i, j])
+        z_u = form.damping[i, j] * lam + 2.0 * u * form.aero_stiffness[i, j]
+        z_lam = 2.0 * form.mass[i, j] * lam + u * form.damping[i, j]
+        return z, z_u, z_lam
+
+    # Overflow only makes a slope unusable, which the tracker allows for.
+    with np.errstate(all="ignore"):
+        (z11, u11, l11), (z12, u12, l12), (z21, u21, l21), (z22, u22, l22) = (entries(0, 0), entries(0, 1), entries(1, 0), entries(1, 1))
+        det_u = u11 * z22 + z11 * u22 - u12 * z21 - z12 * u21
+        det_lam = l11 * z22 + z11 * l22 - l12 * z21 - z12 * l21
+        return -det_u / det_lam
+
+
+def _slopes(system: PolynomialSystem, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
+    r"""Derivatives :math:`d\lambda/dU` [1/m] of eigenvalues (K, n) at speeds (K,) [m/s], any system.
+
+    First-order perturbation of a simple eigenvalue:
+    :math:`d\lambda_i/dU = w_i A'(U) v_i / (w_i v_i)` with :math:`A'(U) = A_1 + 2UA_2`, v the right
+    eigenvectors and w the left ones, the rows of :math:`V^{-1}` (so that :math:`w_i v_i = 1`; the
+    pseudo-inverse if V is exactly singular). One decomposition per speed serves all its
+    eigenvalues, which are matched to ``values`` by nearness. Called only for the few speeds of
+    ambiguous steps; huge or not finite at a defective eigenvalue, where V is singular.
+    """
+    lam, right = np.linalg.eig(system.matrix(speeds))
+    try:
+        left = np.linalg.inv(right)
+    except np.linalg.LinAlgError:
+        left = np.linalg.pinv(right)
+    rate = system.a1 + 2.0 * speeds[:, None, None] * system.a2
+    with np.errstate(all="ignore"):
+        own = np.einsum("kij,kjl,kli->ki", left, rate, right)
+    nearest = np.argmin(np.abs(values[:, :, None] - lam[:, None, :]), axis=-1)
+    return np.take_along_axis(own, nearest, axis=-1)
+
+
+def _split_double_roots(system: PolynomialSystem, speeds: np.ndarray, values: np.ndarray, slopes: np.ndarray) -> np.ndarray:
+    r"""Slopes (K, n) [1/m] with those of a double root replaced by its two branches' slopes.
+
+    Where two branches cross exactly at a speed, the matrix is defective there, its two
+    eigenvalues agree to round-off (closer than ``DOUBLE_ROOT`` times the largest |lambda|) and the
+    perturbation formula returns nothing meaningful. The branches' own slopes are the one-sided
+    differences :math:`(\mu_{1,2} - \lambda_0)/\delta` to the two roots nearest to
+    :math:`\lambda_0` at :math:`U + \delta`, :math:`\delta = 10^{-5} U`; which of the two equal roots
+    gets which does not matter, only that every step through that speed sees the same.
+    """
+    n = values.shape[1]
+    gap = np.abs(values[:, :, None] - values[:, None, :])
+    tol = DOUBLE_ROOT * np.max(np.abs(values), axis=1)
+    row, first, second = np.nonzero((gap <= tol[:, None, None]) & np.triu(np.ones((n, n), dtype=bool), 1))
+    if not row.size:
+        return slopes
+    rows, where = np.unique(row, return_inverse=True)
+    delta = SPLIT_STEP * np.where(speeds[rows] > 0.0, speeds[rows], 1.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        shifted = system.matrix(speeds[rows] + delta)
+    if not np.all(np.isfinite(shifted)):
+        return slopes
+    ahead = np.linalg.eigvals(shifted)[where]
+    centre = 0.5 * (values[row, first] + values[row, second])
+    nearest = np.argsort(np.abs(ahead - centre[:, None]), axis=1)[:, :2]
+    split = (np.take_along_axis(ahead, nearest, axis=1) - centre[:, None]) / delta[where, None]
+    # complex even where every eigenvalue at the speed was real: the split may not be
+    slopes = slopes.astype(complex)
+    slopes[row, first] = split[:, 0]
+    slopes[row, second] = split[:, 1]
+    return slopes
 
 
 def _structural_content(values: np.ndarray, vectors: np.ndarray, n_dof: int) -> np.ndarray:

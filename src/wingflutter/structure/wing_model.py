@@ -84,6 +84,8 @@ MAX_LAW_STATIONS = 1000
 """Largest number of stations used to tabulate a spanwise law."""
 _STRUCTURAL = ("mass_per_span", "pitch_inertia", "bending_stiffness", "torsional_stiffness")
 _CHORD_REL_TOL = 1e-12
+_RESOLVED = 1e-12
+"""Smallest ratio of the lowest to the highest in vacuo omega^2 accepted (frequencies within 1e6)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -146,7 +148,48 @@ class Wing:
             raise InputError(f"law_stations must lie in [3, {MAX_LAW_STATIONS}], got {self.law_stations!r}")
         object.__setattr__(self, "law_stations", stations)
         # Reducing now runs the structure's own checks (e.g. I_alpha > m x^2) at input time.
-        self.modal()
+        self._check_reduced(self.modal())
+
+    def _describe(self, names) -> str:
+        def shown(value) -> str:
+            if isinstance(value, SpanwiseTable):
+                return "a table"
+            if isinstance(value, ChordLaw):
+                return f"a chord law from {value.root_value!r}"
+            return repr(value)
+
+        return ", ".join(f"{name} = {shown(getattr(self, name))}" for name in names)
+
+    def _check_reduced(self, modal: ModalMatrices) -> None:
+        """Refuse a wing whose reduced matrices leave the floating-point range.
+
+        Each property may be finite and positive while the reduction is not: GJ = 1e308 [N m^2]
+        overflows :math:`K_{tt} \\sim GJ\\,(\\pi/2)^2/L`, and EI = 1e-320 [N m^2] underflows to a
+        singular K. With :math:`D = \\mathrm{diag}(M)^{-1/2}` the scaled problem
+        :math:`D K D\\, v = \\omega^2 D M D\\, v` must have finite eigenvalues whose smallest
+        exceeds :data:`_RESOLVED` times the largest (otherwise the lowest in vacuo frequency is
+        round-off and every solver downstream divides by zero).
+        """
+        mass, stiffness = modal.mass, modal.stiffness
+        given = (f"{self._describe(('mass_per_span', 'pitch_inertia', 'bending_stiffness', 'torsional_stiffness'))} "
+                 f"over semi_span = {self.semi_span!r} m")
+        diagonal = np.diag(mass)
+        if not (np.all(np.isfinite(mass)) and np.all(diagonal >= np.finfo(float).tiny)):
+            raise InputError(f"{given}: the reduced mass matrix is outside the floating-point range "
+                             f"(diagonal {diagonal.min():.3g} to {diagonal.max():.3g})")
+        scale = 1.0 / np.sqrt(diagonal)
+        with np.errstate(over="ignore", invalid="ignore"):
+            scaled_k, scaled_m = stiffness * np.outer(scale, scale), mass * np.outer(scale, scale)
+        if not np.all(np.isfinite(scaled_k)):
+            raise InputError(f"{given}: the reduced stiffness matrix overflows")
+        try:
+            omega2 = scipy.linalg.eigh(scaled_k, scaled_m, eigvals_only=True)
+        except (np.linalg.LinAlgError, ValueError):
+            raise InputError(f"{given}: the reduced mass matrix is not positive definite in floating point") from None
+        if not (np.all(np.isfinite(omega2)) and omega2[0] > _RESOLVED * omega2[-1]):
+            raise InputError(f"{given}: in vacuo omega^2 from {omega2[0]:.3g} to {omega2[-1]:.3g} rad^2/s^2, so the lowest "
+                             "is lost to round-off (the frequencies of the assumed modes must lie within a factor 1e6 of "
+                             "each other)")
 
     def _check_chord(self) -> None:
         length = self.planform.semi_span
@@ -159,7 +202,7 @@ class Wing:
             k = int(np.argmax(c <= 0.0))
             raise InputError(
                 f"planform chord must be positive on [0, semi_span) (zero only at the tip), "
-                f"got c({y[k]!r}) = {c[k]!r} m"
+                f"got c({float(y[k])!r}) = {float(c[k])!r} m"
             )
 
     def _check_property(self, name: str, length: float, *, law_allowed: bool) -> None:
