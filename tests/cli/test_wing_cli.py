@@ -71,6 +71,9 @@ BAD = [
      'planform = "tabulated"\nstations = [0.0, 4.0, 3.0]\nchords = [1.8, 1.5, 1.0]', "strictly increasing"),
     ("bending_modes = 3", "bending_modez = 3", "did you mean 'bending_modes'"),
     ('method = "pk"', 'method = "p"', "does not apply"),
+    ('method = "pk"', 'method = "pk"\npeters_states = 4', "peters_states applies only"),
+    ('model = "theodorsen"', 'model = "peters"\npeters_states = 11', "aero.peters_states must be at most 10"),
+    ('model = "theodorsen"', 'model = "peters"\nsemichord_groups = 0', "aero.semichord_groups must be"),
     ("pitch_inertia = 8.64           # kg m^2/m about the elastic axis", "pitch_inertia = 0.5", "pitch_inertia"),
     ("elastic_axis = -0.34           # semichords aft of mid-chord (33 % chord)", "elastic_axis = { root_value = 1, chord_exponent = 1 }", "cannot be a chord law"),
 ]
@@ -106,7 +109,8 @@ def test_planform_study_command_writes_table_and_plot(tmp_path):
     assert "| rectangular | 7 |" in result.output
 
 
-@pytest.mark.parametrize("model, method, expected", [("theodorsen", "k", "strip theodorsen"), ("jones", "pk", "strip jones")])
+@pytest.mark.parametrize("model, method, expected", [("theodorsen", "k", "strip theodorsen"), ("jones", "pk", "strip jones"),
+                                                     ("peters", "pk", "strip peters")])
 def test_k_method_and_finite_state_wing_cases(tmp_path, model, method, expected):
     text = _coarse(EXAMPLE.read_text()).replace('model = "theodorsen"\nmethod = "pk"', f'model = "{model}"\nmethod = "{method}"')
     result = _run(tmp_path, text, "--json")
@@ -115,3 +119,17 @@ def test_k_method_and_finite_state_wing_cases(tmp_path, model, method, expected)
     assert data["model"]["model"] == expected
     # Jones's C(k) differs from Theodorsen's by at most about 0.015 (benchmarks.md), so 1 %.
     assert data["flutter_speed"] == pytest.approx(137.2, rel=0.01)
+
+
+def test_peters_wing_case_takes_states_and_the_p_method(tmp_path):
+    """peters_states = 2 by the p-method (exact eigenvalues) equals its p-k result: C_N(k) is rational."""
+    base = _coarse(EXAMPLE.read_text()).replace("bending_modes = 3", "bending_modes = 2").replace("torsion_modes = 3", "torsion_modes = 2")
+    results = {}
+    for method in ("p", "pk"):
+        text = base.replace('model = "theodorsen"\nmethod = "pk"', f'model = "peters"\nmethod = "{method}"\npeters_states = 2')
+        result = _run(tmp_path, text, "--json")
+        assert result.exit_code == 0, result.output
+        results[method] = json.loads(result.output)
+    assert results["p"]["model"]["states"] == 2 and results["p"]["model"]["model"] == "strip peters"
+    assert results["p"]["flutter_speed"] == pytest.approx(results["pk"]["flutter_speed"], rel=1e-7)
+    assert results["p"]["flutter_frequency_hz"] == pytest.approx(results["pk"]["flutter_frequency_hz"], rel=1e-7)

@@ -274,11 +274,11 @@ def aero_from_table(table: dict):
         solver = methods[method](**method_options)
         classifier = Classifier(**classifier_args)
     except InputError as exc:
-        raise InputError(f"{where}.{_key_name(str(exc))}") from None
+        raise InputError(f"{where}.{key_name(str(exc))}") from None
     return aero, solver, classifier
 
 
-def _key_name(message: str) -> str:
+def key_name(message: str) -> str:
     """Map dataclass parameter names in an error message back to case-file keys."""
     for field_name, key in (("states ", "peters_states "), ("points ", "k_points ")):
         if message.startswith(field_name):

@@ -18,10 +18,12 @@ Every property is a number, a spanwise table ``{ stations = [...], values = [...
 chord law ``{ root_value = ..., chord_exponent = ... }`` meaning
 ``root_value * (c(y)/c(0))**chord_exponent``.
 
-``[aero]`` keys: ``model`` = ``"theodorsen"`` (default) | ``"jones"`` (finite-state) |
-``"quasi-steady"`` | ``"steady"``; ``method`` = ``"pk"`` (default for Theodorsen and Jones) |
-``"k"`` | ``"p"`` (Jones, and the only one for quasi-steady and steady; for Jones the p-method
-also computes the Kronecker-sum boundary, whose cost grows fast with the state count); ``lift_slope`` [1/rad]; ``apparent_mass`` (quasi-steady only);
+``[aero]`` keys: ``model`` = ``"theodorsen"`` (default) | ``"jones"`` | ``"peters"`` (finite-state) |
+``"quasi-steady"`` | ``"steady"``; ``method`` = ``"pk"`` (default for Theodorsen, Jones and Peters) |
+``"k"`` | ``"p"`` (Jones and Peters, and the only one for quasi-steady and steady; for the
+finite-state models the p-method also computes the bialternate boundary, whose cost grows fast
+with the state count); ``peters_states`` (Peters only, default 6); ``semichord_groups`` (Jones
+and Peters: most lag-state groups of a tapered wing, default 8); ``lift_slope`` [1/rad]; ``apparent_mass`` (quasi-steady only);
 ``finite_span`` (Helmbold correction) and ``tip_loss`` (``"none"`` | ``"elliptic"``);
 ``coalescence_tolerance``.
 """
@@ -29,10 +31,10 @@ also computes the Kronecker-sum boundary, whose cost grows fast with the state c
 from __future__ import annotations
 
 from wingflutter._validate import InputError, numerical_range
-from wingflutter.aero.strip import TIP_LOSS_LAWS, StripJones, StripQuasiSteady, StripSteady, StripTheodorsen
+from wingflutter.aero.strip import TIP_LOSS_LAWS, StripJones, StripPeters, StripQuasiSteady, StripSteady, StripTheodorsen
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import planform_from_dict
-from wingflutter.io.case import Case, check_keys, flow_from_table, number, suggest
+from wingflutter.io.case import Case, check_keys, flow_from_table, key_name, number, suggest
 from wingflutter.solve.wing_analysis import WingMethod
 from wingflutter.structure.wing import SpanwiseTable
 from wingflutter.structure.wing_model import ChordLaw, Wing
@@ -65,16 +67,18 @@ WING_KEYS = {
     "torsion_modes": "number of clamped-free torsion modes (default 3)",
 }
 WING_AERO_KEYS = {
-    "model": '"theodorsen" | "jones" | "quasi-steady" | "steady"',
-    "method": '"pk" | "k" (theodorsen), "pk" | "p" | "k" (jones), "p" (quasi-steady, steady)',
+    "model": '"theodorsen" | "jones" | "peters" | "quasi-steady" | "steady"',
+    "method": '"pk" | "k" (theodorsen), "pk" | "p" | "k" (jones, peters), "p" (quasi-steady, steady)',
+    "peters_states": "inflow states per strip, 1 to 10 (peters only, default 6)",
+    "semichord_groups": "most lag-state groups of strips, 1 to 64 (jones, peters; default 8)",
     "lift_slope": "section C_L_alpha [1/rad]",
     "apparent_mass": "true | false (quasi-steady only)",
     "finite_span": "Helmbold finite-aspect-ratio lift slope, true | false",
     "tip_loss": '"none" | "elliptic"',
     "coalescence_tolerance": "relative frequency separation for hard flutter [-]",
 }
-WING_MODELS = ("theodorsen", "jones", "quasi-steady", "steady")
-_METHODS = {"theodorsen": ("pk", "k"), "jones": ("pk", "p", "k"), "quasi-steady": ("p",), "steady": ("p",)}
+WING_MODELS = ("theodorsen", "jones", "peters", "quasi-steady", "steady")
+_METHODS = {"theodorsen": ("pk", "k"), "jones": ("pk", "p", "k"), "peters": ("pk", "p", "k"), "quasi-steady": ("p",), "steady": ("p",)}
 WING_TABLES = ("wing", "flow", "aero")
 _STRUCTURAL = ("mass_per_span", "pitch_inertia", "bending_stiffness", "torsional_stiffness")
 
@@ -181,15 +185,24 @@ def wing_aero_from_table(table: dict):
         if model != "quasi-steady":
             raise InputError(f"{where}.apparent_mass applies only to model = \"quasi-steady\", not {model!r}")
         options["apparent_mass"] = _flag(table, "apparent_mass", where)
+    if "peters_states" in table:
+        if model != "peters":
+            raise InputError(f"{where}.peters_states applies only to model = \"peters\", not {model!r}")
+        options["states"] = table["peters_states"]
+    if "semichord_groups" in table:
+        if model not in ("jones", "peters"):
+            raise InputError(f"{where}.semichord_groups applies only to model = \"jones\" or \"peters\", not {model!r}")
+        options["semichord_groups"] = table["semichord_groups"]
     classifier_args = {}
     if "coalescence_tolerance" in table:
         classifier_args["coalescence_tolerance"] = number(table, "coalescence_tolerance", where)
     try:
-        models = {"theodorsen": StripTheodorsen, "jones": StripJones, "quasi-steady": StripQuasiSteady, "steady": StripSteady}
+        models = {"theodorsen": StripTheodorsen, "jones": StripJones, "peters": StripPeters, "quasi-steady": StripQuasiSteady,
+                  "steady": StripSteady}
         aero = models[model](**options)
         classifier = Classifier(**classifier_args)
     except InputError as exc:
-        raise InputError(f"{where}.{exc}") from None
+        raise InputError(f"{where}.{key_name(str(exc))}") from None
     return aero, WingMethod(method=_method(method)), classifier
 
 
