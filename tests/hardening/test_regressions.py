@@ -250,3 +250,20 @@ def test_one_way_coupled_crossing_in_a_first_sub_step():
     assert tracking_mismatch(system, speeds) <= 1e-6
     plunge = eigen_sweep(system, speeds).frequency[:, 0]
     assert plunge == pytest.approx(np.full(speeds.size, 0.5625), rel=1e-9)
+
+
+@validation(kind="edge case", source="regression (deep randomised run): a flutter hump narrower than one grid step (steady, "
+            "x_alpha = 1e-6) gave flutter speed None beside an exact boundary of 0.9305 b omega_alpha",
+            tolerance="1e-9 relative between grid steps of 1/100 and 1/5,000 of the envelope")
+def test_flutter_hump_narrower_than_a_grid_step_is_found():
+    """mu = 2, sigma = 0.5, a = 0, x_alpha = 1e-6, r^2 = 0.578: unstable only for 0.93047 < U < 0.93199."""
+    section = TypicalSection.from_nondimensional(mass_ratio=2.0, frequency_ratio=0.5, elastic_axis=0.0, cg_offset=1e-6,
+                                                 radius_of_gyration_squared=0.578125, semichord=1.0, pitch_frequency=1.0,
+                                                 density=1.0)
+    top = 4.0 * math.sqrt(2.0)
+    coarse, fine = (analyze(section, aero=Steady(), flow=Flow(density=1.0, grid=SpeedGrid(speed_max=top, speed_step=top / n)))
+                    for n in (100, 5000))
+    assert coarse.flutter_speed == pytest.approx(fine.flutter_speed, rel=1e-9)
+    assert coarse.flutter_speed == pytest.approx(coarse.exact_flutter_speed, rel=1e-9)
+    assert [(c.kind, c.direction) for c in coarse.crossings] == [(c.kind, c.direction) for c in fine.crossings]
+    assert any("stepped over a flutter region" in n for n in coarse.notes) and not fine.notes

@@ -2,8 +2,10 @@
 
 Applies to every model with a state-space form (steady, quasi-steady, finite-state). The
 tracked sweep gives the V-g / V-f diagrams; each damping crossing is refined by root finding;
-the exact boundary (Routh-Hurwitz or Kronecker sum, :mod:`wingflutter.flutter.boundary`) is
-computed beside it and must agree with the refined sweep.
+the exact boundary (Routh-Hurwitz or bialternate sum, :mod:`wingflutter.flutter.boundary`) is
+computed beside it and must agree with the refined sweep. Where the grid steps over a flutter
+region narrower than one step, speeds bracketing the exact boundary points are added to the
+grid, so the sweep resolves it too (and the result says so in its notes).
 """
 
 from __future__ import annotations
@@ -44,12 +46,11 @@ class PMethod:
         classifier : Classifier
         """
         system = aero.system(structure, flow.density)
-        sweep = eigen_sweep(system, flow.grid.speeds())
-        crossings = tuple(find_crossings(system, sweep))
+        exact = _exact_flutter(system, flow)
+        sweep, crossings, notes = _resolved_sweep(system, flow, exact)
         from_zero = unstable_at_start(sweep)
         flutter = [c for c in crossings if c.kind == "flutter" and c.direction > 0]
         first = flutter[0] if flutter else None
-        notes = []
         speed = frequency = mode_name = None
         if from_zero or (_unstable_at_envelope_start(sweep) and (first is None or first.speed > sweep.speeds[0])):
             speed, frequency, mode_name, note = _unstable_start(sweep, from_zero)
@@ -62,7 +63,6 @@ class PMethod:
             # Without damping the frequencies coalesce exactly where the damping departs from zero.
             coal = Coalescence(speed=first.speed, separation=0.0, relative_separation=0.0, modes=coal.modes)
         mechanism = classifier.classify(speed is not None, None if coal is None else coal.relative_separation)
-        exact = _exact_flutter(system, flow, speed)
         divergence = divergence_speeds(system)
         return FlutterResult(
             flutter_speed=speed,
@@ -80,6 +80,29 @@ class PMethod:
             model={**aero.describe(), **self.describe(), "coalescence_tolerance": classifier.coalescence_tolerance},
             notes=tuple(notes),
         )
+
+
+def _resolved_sweep(system, flow, exact):
+    """Tracked sweep, its refined crossings and notes, with the grid refined where it missed flutter.
+
+    A flutter region narrower than one grid step (a hump that re-stabilises within it) leaves no
+    sign change on the grid, though the exact boundary has it. Then speeds a relative 1e-6 on
+    either side of every exact boundary point inside the envelope are added to the grid and the
+    sweep is repeated, so that the refined sweep, the V-g data and the exact boundary agree.
+    """
+    speeds = flow.grid.speeds()
+    sweep = eigen_sweep(system, speeds)
+    crossings = tuple(find_crossings(system, sweep))
+    onsets = [c.speed for c in crossings if c.kind == "flutter" and c.direction > 0]
+    if exact is None or exact <= speeds[0] or (onsets and onsets[0] <= exact * (1.0 + 1e-6)):
+        return sweep, crossings, []
+    points = [p.speed for p in exact_boundary(system) if speeds[0] < p.speed < speeds[-1]]
+    extra = np.concatenate([np.array(points) * (1.0 - 1e-6), np.array(points) * (1.0 + 1e-6)])
+    sweep = eigen_sweep(system, np.union1d(speeds, extra[(extra > speeds[0]) & (extra < speeds[-1])]))
+    note = (f"the grid (step {flow.grid.speed_step:.6g} m/s) stepped over a flutter region narrower than one step at "
+            f"U = {exact:.6g} m/s, found by the exact boundary; speeds 1e-6 either side of every exact boundary point "
+            "were added to the sweep")
+    return sweep, tuple(find_crossings(system, sweep)), [note]
 
 
 def _unstable_at_envelope_start(sweep) -> bool:
@@ -131,7 +154,7 @@ def _unstable_start(sweep, from_zero: bool):
     return speed, frequency, name, note
 
 
-def _exact_flutter(system, flow, swept_speed):
+def _exact_flutter(system, flow):
     """First destabilising exact flutter boundary in the envelope (None if unavailable).
 
     2-DOF second-order systems use the closed form of
