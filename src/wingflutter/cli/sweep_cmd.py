@@ -67,7 +67,7 @@ class Progress:
 
     def __init__(self, length: int) -> None:
         self.length = length
-        self.stream = click.get_text_stream("stderr")
+        self.stream = sys.stderr
         self.bar = None
 
     def update(self, designs: int) -> None:
