@@ -267,3 +267,22 @@ def test_flutter_hump_narrower_than_a_grid_step_is_found():
     assert coarse.flutter_speed == pytest.approx(coarse.exact_flutter_speed, rel=1e-9)
     assert [(c.kind, c.direction) for c in coarse.crossings] == [(c.kind, c.direction) for c in fine.crossings]
     assert any("stepped over a flutter region" in n for n in coarse.notes) and not fine.notes
+
+
+@validation(kind="edge case", source="regression (deep randomised run): the p-k mode pick correlated raw [h (m), alpha (rad)] "
+            "eigenvectors, so near a coalescence b = 0.05 m chose another root than b = 1 m and withheld the flutter speed",
+            tolerance="1e-9 relative in U_F / (b omega_alpha) across b = 1, 0.05 and 3 m")
+def test_pk_mode_pick_is_independent_of_the_unit_of_length():
+    """Theodorsen p-k, mu = 158, sigma = 1.125, a = -0.2, x_alpha = 0.266, r^2 = 0.3206, 101 speeds to 4 sqrt(mu)."""
+    from wingflutter.aero.theodorsen import Theodorsen
+    from wingflutter.solve.pk import PK
+
+    params = dict(mass_ratio=158.0, frequency_ratio=1.125, elastic_axis=-0.2, cg_offset=0.265625,
+                  radius_of_gyration_squared=0.320556640625)
+    reduced = []
+    for b, w in ((1.0, 1.0), (0.05, 0.1), (3.0, 400.0)):
+        section = TypicalSection.from_nondimensional(**params, semichord=b, pitch_frequency=w, density=1.0)
+        top = 4.0 * math.sqrt(158.0) * b * w
+        result = analyze(section, aero=Theodorsen(), method=PK(), flow=Flow(density=1.0, grid=SpeedGrid(speed_max=top, speed_step=top / 100)))
+        reduced.append(result.flutter_speed / (b * w))
+    assert reduced[1] == pytest.approx(reduced[0], rel=1e-9) and reduced[2] == pytest.approx(reduced[0], rel=1e-9)

@@ -150,7 +150,7 @@ class _Solver:
     def pick(self, values, vectors, ref_y, ref_lam):
         """Per mode, the root with omega > 0 whose eigenvector best matches the reference."""
         n = self.fd.n_dof
-        y = correlation_vectors(values, vectors, n)
+        y = correlation_vectors(values, vectors, n, self.fd.dof_scale)
         mac = np.abs(np.einsum("ma,mac->mc", ref_y.conj(), y)) ** 2
         scale = np.maximum(np.max(np.abs(values), axis=-1, keepdims=True), 1e-300)
         score = mac - EIGENVALUE_WEIGHT * np.abs(values - ref_lam[:, None]) / scale
@@ -291,7 +291,7 @@ class PK:
         kk = np.full((count, m), np.nan)
         conv = np.ones((count, m), bool)
         iters = np.zeros((count, m), int)
-        ref_y = correlation_vectors(lam0, vec0, n).T.copy()
+        ref_y = correlation_vectors(lam0, vec0, n, fd.dof_scale).T.copy()
         ref_lam = lam0.copy()
         last, before = lam0.imag.copy(), lam0.imag.copy()
         for i, u in enumerate(speeds):
@@ -391,7 +391,7 @@ def _crossings(solver: _Solver, sweep: PKSweep) -> tuple[list[Crossing], bool]:
     out: list[Crossing] = []
     failed = False
     n = lam.shape[1]
-    ref_y = correlation_vectors(lam, _state_shapes(sweep), sweep.shapes.shape[1])
+    ref_y = correlation_vectors(lam, _state_shapes(sweep), sweep.shapes.shape[1], solver.fd.dof_scale)
     for j in range(n):
         for i in np.flatnonzero(unstable[1:, j] != unstable[:-1, j]):
             if not (sweep.converged[i, j] and sweep.converged[i + 1, j]) or sweep.speeds[i] <= 0.0:

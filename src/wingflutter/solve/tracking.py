@@ -77,7 +77,7 @@ MAX_DEPTH = 2
 MAX_REFINED_STEPS = 500
 
 
-def correlation_vectors(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int) -> np.ndarray:
+def correlation_vectors(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int, dof_scale=None) -> np.ndarray:
     """Vectors y = [phi, (lambda/|lambda|) phi] used for correlation, of length the structural share.
 
     Parameters
@@ -86,8 +86,15 @@ def correlation_vectors(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof
     eigenvectors : ndarray (..., n_states, n), columns are eigenvectors.
     n_dof : int
         Number of structural coordinates (states ``[q, qdot, lag...]``).
+    dof_scale : ndarray (n_dof,), optional
+        Factors that make the coordinates commensurate (1/b [1/m] for a plunge h [m]), applied
+        to both blocks, so that the correlation does not depend on the unit of length.
     """
     vec = eigenvectors.copy()
+    if dof_scale is not None:
+        factor = np.asarray(dof_scale, dtype=float)[:, None]
+        vec[..., :n_dof, :] *= factor
+        vec[..., n_dof : 2 * n_dof, :] *= factor
     mag = np.abs(eigenvalues)
     scale = np.where(mag > 0.0, mag, 1.0)[..., None, :]
     vec[..., n_dof : 2 * n_dof, :] /= scale
