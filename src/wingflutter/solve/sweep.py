@@ -148,24 +148,24 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
 
         def solve(at):
             lam = np.linalg.eigvals(system.matrix(at))
-            return lam, shape_vectors(lam, _mode_shapes_2dof(system.second_order, at, lam))
+            return lam, shape_vectors(lam, _commensurate(_mode_shapes_2dof(system.second_order, at, lam), system.dof_scale))
 
         def slope(at, lam):
             return _split_double_roots(system, at, lam, _slopes_2dof(system.second_order, at, lam))
 
-        order = track_shapes(values, shapes, speeds=speeds, solve=solve, slope=slope)
+        order = track_shapes(values, _commensurate(shapes, system.dof_scale), speeds=speeds, solve=solve, slope=slope)
         content = np.ones(values.shape[1])
     else:
         values, vectors = np.linalg.eig(system.matrix(speeds))
 
         def solve(at):
             lam, vec = np.linalg.eig(system.matrix(at))
-            return lam, correlation_vectors(lam, vec, system.n_dof)
+            return lam, correlation_vectors(lam, vec, system.n_dof, system.dof_scale)
 
         def slope(at, lam):
             return _split_double_roots(system, at, lam, _slopes(system, at, lam))
 
-        order = track(values, vectors, system.n_dof, speeds=speeds, solve=solve, slope=slope)
+        order = track(values, vectors, system.n_dof, speeds=speeds, solve=solve, slope=slope, dof_scale=system.dof_scale)
         content = _structural_content(values[0], vectors[0], system.n_dof)[order[0]]
         shapes = vectors[:, : system.n_dof, :]
         norm = np.linalg.norm(shapes, axis=1, keepdims=True)
@@ -204,6 +204,18 @@ def _mode_shapes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarra
     first = np.where(use1, z12, z22)
     second = -np.where(use1, z11, z21)
     norm = np.sqrt(np.abs(first) ** 2 + np.abs(second) ** 2)
+    norm = np.where(norm > 0.0, norm, 1.0)
+    return np.stack([first / norm, second / norm], axis=-2)
+
+
+def _commensurate(shapes: np.ndarray, dof_scale: np.ndarray) -> np.ndarray:
+    """Unit 2-DOF shapes (..., 2, n) in commensurate coordinates (h/b, alpha), for the correlation only.
+
+    The MAC of raw [h (m), alpha (rad)] shapes would change with the unit of length.
+    """
+    s0, s1 = (float(x) for x in dof_scale)
+    first, second = shapes[..., 0, :] * s0, shapes[..., 1, :] * s1
+    norm = np.sqrt(first.real**2 + first.imag**2 + second.real**2 + second.imag**2)
     norm = np.where(norm > 0.0, norm, 1.0)
     return np.stack([first / norm, second / norm], axis=-2)
 

@@ -313,7 +313,8 @@ def compose_permutations(perm: np.ndarray) -> np.ndarray:
     return out
 
 
-def track(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int, *, speeds=None, solve=None, slope=None) -> np.ndarray:
+def track(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int, *, speeds=None, solve=None, slope=None,
+          dof_scale=None) -> np.ndarray:
     """Order of the eigenvalues at every speed that keeps each branch continuous.
 
     Parameters
@@ -332,6 +333,8 @@ def track(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int, *, spee
         ``slope(speeds, eigenvalues) -> d lambda / dU`` [1/m], elementwise for eigenvalues (K, n)
         at speeds (K,), the two branches' slopes at a double root; with ``speeds``, ambiguous
         steps are paired by tangents.
+    dof_scale : ndarray (n_dof,), optional
+        Commensurate coordinates for the correlation (see :func:`correlation_vectors`).
 
     Returns
     -------
@@ -340,7 +343,7 @@ def track(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof: int, *, spee
     """
     if eigenvalues.shape[0] == 1:
         return np.arange(eigenvalues.shape[1])[None, :]
-    vectors = correlation_vectors(eigenvalues, eigenvectors, n_dof)
+    vectors = correlation_vectors(eigenvalues, eigenvectors, n_dof, dof_scale)
     return track_vectors(eigenvalues, vectors, speeds=speeds, solve=solve, slope=slope)
 
 
