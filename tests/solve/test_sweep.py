@@ -103,3 +103,27 @@ def test_tracking_through_a_one_way_coupled_crossing():
         plunge = sweep.frequency[:, 0]
         assert plunge == pytest.approx(np.full(n, 0.96875), rel=1e-9), n
         assert np.all(np.diff(sweep.frequency[:, 1]) < 0.0), n
+
+
+@pytest.mark.parametrize("model", ["quasi-steady", "jones"])
+def test_branch_order_does_not_depend_on_the_unit_of_length(model):
+    """The same reduced section at b = 1 m and b = 0.05 m (omega_alpha scaled with it): identical branches in b omega_alpha units."""
+    import math
+
+    from wingflutter import QuasiSteady, TypicalSection
+    from wingflutter.aero.finite_state import Jones
+
+    params = dict(mass_ratio=158.0, frequency_ratio=1.125, elastic_axis=-0.2, cg_offset=0.265625,
+                  radius_of_gyration_squared=0.320556640625)
+    aero = QuasiSteady(apparent_mass=True) if model == "quasi-steady" else Jones()
+    branches = []
+    for b, w in ((1.0, 1.0), (0.05, 0.1)):
+        section = TypicalSection.from_nondimensional(**params, semichord=b, pitch_frequency=w, density=1.0)
+        speeds = np.linspace(0.0, 4.0 * math.sqrt(158.0), 101) * b * w
+        branches.append(eigen_sweep(aero.system(section, 1.0), speeds).eigenvalues / w)
+    # Up to the first real root: which of two real roots born from one pair continues which
+    # branch is a convention (round-off decides it), not a tracking result.
+    structural = branches[0][:, np.abs(branches[0][0].imag) > 1e-9]
+    rows = int(np.argmax(np.any(np.abs(structural.imag) < 1e-9, axis=1)[1:])) + 1 or branches[0].shape[0]
+    assert rows > 15
+    assert branches[1][:rows] == pytest.approx(branches[0][:rows], abs=1e-9)
