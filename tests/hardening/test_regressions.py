@@ -286,3 +286,21 @@ def test_pk_mode_pick_is_independent_of_the_unit_of_length():
         result = analyze(section, aero=Theodorsen(), method=PK(), flow=Flow(density=1.0, grid=SpeedGrid(speed_max=top, speed_step=top / 100)))
         reduced.append(result.flutter_speed / (b * w))
     assert reduced[1] == pytest.approx(reduced[0], rel=1e-9) and reduced[2] == pytest.approx(reduced[0], rel=1e-9)
+
+
+@validation(kind="edge case", source="regression (deep randomised run): past divergence a conjugate pair carried by two unreported "
+            "branches (real roots of different modes paired up again) had its Hopf crossing skipped by both, at rho = 0.4 "
+            "but not at rho = 1 (same mu)", tolerance="one flutter crossing at the same U / (b omega_alpha) to 1e-9 at both densities")
+@pytest.mark.parametrize("density", [1.0, 0.4])
+def test_hopf_crossing_of_a_pair_on_unreported_branches_is_kept(density):
+    """Quasi-steady + apparent mass, mu = 13, sigma = 0.125, a = -0.406, x_alpha = -0.031, r^2 = 0.0244."""
+    section = TypicalSection.from_nondimensional(mass_ratio=13.0, frequency_ratio=0.125, elastic_axis=-0.40625, cg_offset=-0.03125,
+                                                 radius_of_gyration_squared=0.0244140625, semichord=1.0, pitch_frequency=1.0,
+                                                 density=density)
+    top = 4.0 * math.sqrt(13.0)
+    result = analyze(section, aero=QuasiSteady(apparent_mass=True),
+                     flow=Flow(density=density, grid=SpeedGrid(speed_max=top, speed_step=top / 400)))
+    flutter = [c for c in result.crossings if c.kind == "flutter"]
+    assert len(flutter) == 1 and flutter[0].direction == 1
+    assert flutter[0].speed == pytest.approx(6.8166216911567545, rel=1e-9)
+    assert result.divergence_speed == pytest.approx(1.301041249666333, rel=1e-9)

@@ -187,21 +187,26 @@ def find_crossings(system: PolynomialSystem, sweep: Sweep) -> list[Crossing]:
 
 
 def _is_conjugate_partner(value: complex, row: np.ndarray, modes: np.ndarray, branch: int, changed=None) -> bool:
-    """True if an unreported branch mirrors (complex conjugate) another branch of the same row.
+    """True if this branch mirrors (complex conjugate) another branch of the row that reports the crossing.
 
     With ``changed`` (which branches change stability in this step), the mirror must change too:
     otherwise its crossing is reported by no branch (a real root crossing zero and pairing up
-    with another real root within one step).
+    with another real root within one step). Of a reported and an unreported member the reported
+    one reports; of two members alike (both reported, or both unreported after real roots born
+    from different modes pair up again) the upper one does.
     """
-    if branch in set(int(m) for m in modes):
-        return False
     scale = max(abs(value), 1e-300)
     if abs(value.imag) <= UNSTABLE_TOL * scale:
         return False
     mirror = np.abs(row - np.conj(value))
     mirror[branch] = np.inf
     j = int(np.argmin(mirror))
-    return bool(mirror[j] <= 1e-6 * scale and (changed is None or changed[j]))
+    if not (mirror[j] <= 1e-6 * scale and (changed is None or changed[j])):
+        return False
+    reported = set(int(m) for m in modes)
+    if (branch in reported) != (j in reported):
+        return branch not in reported
+    return value.imag < 0.0
 
 
 def _dedupe(crossings: list[Crossing]) -> list[Crossing]:
