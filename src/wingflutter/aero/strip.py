@@ -340,13 +340,44 @@ def semichord_groups(semichord: np.ndarray, b_ref: float, max_groups: int) -> tu
     return onehot @ b / onehot.sum(axis=1), onehot
 
 
-def _check_groups(groups) -> None:
-    if isinstance(groups, bool) or not isinstance(groups, int) or not 1 <= groups <= 64:
-        raise InputError(f"semichord_groups must be a whole number in [1, 64], got {groups!r}")
+class _GroupedStripModel(_StripModel):
+    """Finite-state strip models: one set of lag states per group of equal semichord."""
+
+    semichord_groups: int
+
+    def _check_options(self) -> None:
+        super()._check_options()
+        groups = self.semichord_groups
+        if isinstance(groups, bool) or not isinstance(groups, int) or not 1 <= groups <= 64:
+            raise InputError(f"semichord_groups must be a whole number in [1, 64], got {groups!r}")
+
+    def _grouped(self, wing, density):
+        s = self.strip_matrices(wing, density, apparent_mass=True)
+        b_g, onehot = semichord_groups(s.semichord, wing.reference_semichord(), self.semichord_groups)
+        circ_d = np.einsum("gq,qij->gij", onehot, s.circulatory_damping)
+        circ_k = np.einsum("gq,qij->gij", onehot, s.circulatory_stiffness)
+        return s, b_g, circ_d, circ_k
+
+    def _section_circulation(self, k):
+        """The model's rational C(k) [-] of the section reduced frequency k [-]."""
+        raise NotImplementedError
+
+    def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
+        """Q(k) with the model's C(k b_g / b_ref) per semichord group (module equation)."""
+        s, b_g, circ_d, circ_k = self._grouped(wing, density)
+        ratio = b_g / wing.reference_semichord()
+
+        def circulation(k):
+            return self._section_circulation(np.asarray(k, dtype=float)[..., None] * ratio)
+
+        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
+
+    def _options(self) -> dict:
+        return {**super()._options(), "semichord_groups": self.semichord_groups}
 
 
 @dataclass(frozen=True, kw_only=True)
-class StripJones(_StripModel):
+class StripJones(_GroupedStripModel):
     r"""Finite-state strip theory: R. T. Jones's lag states on every group of equal semichord.
 
     Each strip's circulatory lift is Jones's indicial realisation (NACA TR 681, 1940) of its
@@ -386,14 +417,9 @@ class StripJones(_StripModel):
 
     def __post_init__(self) -> None:
         self._check_options()
-        _check_groups(self.semichord_groups)
 
-    def _grouped(self, wing, density):
-        s = self.strip_matrices(wing, density, apparent_mass=True)
-        b_g, onehot = semichord_groups(s.semichord, wing.reference_semichord(), self.semichord_groups)
-        circ_d = np.einsum("gq,qij->gij", onehot, s.circulatory_damping)
-        circ_k = np.einsum("gq,qij->gij", onehot, s.circulatory_stiffness)
-        return s, b_g, circ_d, circ_k
+    def _section_circulation(self, k):
+        return JONES.circulation(k)
 
     def system(self, wing, density: float) -> PolynomialSystem:
         """p-method system, x = [q, qdot, Y_(g,i)] (class equations)."""
@@ -420,22 +446,10 @@ class StripJones(_StripModel):
                 a1[y, y] = -beta[i] / b_g[g] * np.eye(n)
         return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=s.modal.dof_names, second_order=None, dof_scale=_dof_scale(wing))
 
-    def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
-        """Q(k) with Jones's C(k b_g / b_ref) per semichord group (module equation)."""
-        s, b_g, circ_d, circ_k = self._grouped(wing, density)
-        ratio = b_g / wing.reference_semichord()
-
-        def circulation(k):
-            return JONES.circulation(np.asarray(k, dtype=float)[..., None] * ratio)
-
-        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
-
-    def _options(self) -> dict:
-        return {**super()._options(), "semichord_groups": self.semichord_groups}
 
 
 @dataclass(frozen=True, kw_only=True)
-class StripPeters(_StripModel):
+class StripPeters(_GroupedStripModel):
     r"""Finite-state strip theory: Peters' inflow states on every group of equal semichord.
 
     Each strip's circulatory lift is Peters' finite-state inflow realisation (Peters,
@@ -481,10 +495,10 @@ ho b_j e_j)\lambda_j^T`:
 
     def __post_init__(self) -> None:
         self._check_options()
-        _check_groups(self.semichord_groups)
         check_states(self.states)
 
-    _grouped = StripJones._grouped
+    def _section_circulation(self, k):
+        return peters_circulation(k, self.states)
 
     def system(self, wing, density: float) -> PolynomialSystem:
         """p-method system, x = [q, qdot, Lambda_(g, k, m)] (class equations)."""
@@ -510,18 +524,8 @@ ho b_j e_j)\lambda_j^T`:
         a1[z, z] -= np.kron(np.diag(1.0 / b_g), np.kron(np.eye(n), a_inv))
         return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=s.modal.dof_names, second_order=None, dof_scale=_dof_scale(wing))
 
-    def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
-        """Q(k) with Peters' C_N(k b_g / b_ref) per semichord group."""
-        s, b_g, circ_d, circ_k = self._grouped(wing, density)
-        ratio = b_g / wing.reference_semichord()
-
-        def circulation(k):
-            return peters_circulation(np.asarray(k, dtype=float)[..., None] * ratio, self.states)
-
-        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
-
     def _options(self) -> dict:
-        return {**super()._options(), "states": self.states, "semichord_groups": self.semichord_groups}
+        return {**super()._options(), "states": self.states}
 
 
 def _frequency_domain(wing, density, s: StripMatrices, circulation, circ_d, circ_k) -> FrequencyDomainSystem:
