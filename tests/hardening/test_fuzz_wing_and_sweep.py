@@ -760,35 +760,23 @@ def test_cli_sweep_exit_status(tmp_path_factory, data, chunk, fmt):
 NOT_A_NUMBER = ("", "1.0", True, math.nan, math.inf, -math.inf, 10**400, [], [1.0])
 
 
-def wing_number_keys() -> list[str]:
-    return [k for k, v in GOLAND.items() if isinstance(v, float)]
+def numeric_keys(table: str) -> list[str]:
+    """The keys of the valid ``table`` whose values are numbers."""
+    base = GOLAND if table == "wing" else PLANFORM_BASE
+    return [k for k, v in base.items() if isinstance(v, float)]
 
 
 @validation(kind="fuzz", source="issue 7 (revisit): the error names the offending key",
             tolerance="every numeric key x 9 non-numbers: exit 2, one line naming the key")
+@pytest.mark.parametrize("table", ["wing", "planform_section"])
 @pytest.mark.parametrize("bad", NOT_A_NUMBER, ids=repr)
-def test_every_wing_key_is_named(tmp_path, bad):
-    """Each numeric [wing] key set to a string, a boolean, NaN, inf, a huge integer or a list: the message names it."""
-    for key in wing_number_keys():
-        data = copy.deepcopy(VALID_WING)
-        data["wing"][key] = bad
-        result = CliRunner().invoke(cli, ["solve", str(write_case(tmp_path, to_toml(data))), "--json"])
-        COUNTS["cli solve"] += 1
-        assert key in check_one_line_error(result), (key, result.stderr)
-
-
-def planform_number_keys() -> list[str]:
-    return [k for k, v in PLANFORM_BASE.items() if isinstance(v, float)]
-
-
-@validation(kind="fuzz", source="issue 7 (revisit): the error names the offending key",
-            tolerance="every numeric key x 9 non-numbers: exit 2, one line naming the key")
-@pytest.mark.parametrize("bad", NOT_A_NUMBER, ids=repr)
-def test_every_planform_key_is_named(tmp_path, bad):
-    """Each numeric [planform_section] key set to a non-number: exit 2 and the message names it."""
-    for key in planform_number_keys():
-        data = copy.deepcopy(VALID_PLANFORM)
-        data["planform_section"][key] = bad
+def test_every_numeric_key_is_named(tmp_path, table, bad):
+    """Each numeric [wing] or [planform_section] key set to a string, a boolean, NaN, inf, a huge integer or a list: the
+    message names it."""
+    valid = VALID_WING if table == "wing" else VALID_PLANFORM
+    for key in numeric_keys(table):
+        data = copy.deepcopy(valid)
+        data[table][key] = bad
         result = CliRunner().invoke(cli, ["solve", str(write_case(tmp_path, to_toml(data))), "--json"])
         COUNTS["cli solve"] += 1
         assert key in check_one_line_error(result), (key, result.stderr)
