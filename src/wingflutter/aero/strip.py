@@ -340,10 +340,14 @@ def semichord_groups(semichord: np.ndarray, b_ref: float, max_groups: int) -> tu
     return onehot @ b / onehot.sum(axis=1), onehot
 
 
+@dataclass(frozen=True, kw_only=True)
 class _GroupedStripModel(_StripModel):
     """Finite-state strip models: one set of lag states per group of equal semichord."""
 
-    semichord_groups: int
+    lift_slope: float = TWO_PI
+    finite_span: bool = False
+    tip_loss: str = "none"
+    semichord_groups: int = 8
 
     def _check_options(self) -> None:
         super()._check_options()
@@ -409,10 +413,6 @@ class StripJones(_GroupedStripModel):
         Largest number of lag-pole groups (default 8).
     """
 
-    lift_slope: float = TWO_PI
-    finite_span: bool = False
-    tip_loss: str = "none"
-    semichord_groups: int = 8
     name = "strip jones"
 
     def __post_init__(self) -> None:
@@ -487,10 +487,6 @@ ho b_j e_j)\lambda_j^T`:
     """
 
     states: int = 6
-    lift_slope: float = TWO_PI
-    finite_span: bool = False
-    tip_loss: str = "none"
-    semichord_groups: int = 8
     name = "strip peters"
 
     def __post_init__(self) -> None:
