@@ -128,7 +128,7 @@ class KMethod:
         _, _, names = in_vacuo(fd)
         ks = self.k_grid(fd, flow)
         z, vec = _solve_z(fd, ks)
-        order = track(z, vec, fd.n_dof)
+        order = track(z, vec, fd.n_dof, dof_scale=fd.dof_scale)
         z = np.take_along_axis(z, order, axis=1)
         vec = np.take_along_axis(vec, order[:, None, :], axis=2)
         start = np.argsort(z[0].real)[::-1]  # largest Re Z = lowest frequency first

@@ -94,7 +94,8 @@ def correlation_vectors(eigenvalues: np.ndarray, eigenvectors: np.ndarray, n_dof
     if dof_scale is not None:
         factor = np.asarray(dof_scale, dtype=float)[:, None]
         vec[..., :n_dof, :] *= factor
-        vec[..., n_dof : 2 * n_dof, :] *= factor
+        if vec.shape[-2] >= 2 * n_dof:
+            vec[..., n_dof : 2 * n_dof, :] *= factor
     mag = np.abs(eigenvalues)
     scale = np.where(mag > 0.0, mag, 1.0)[..., None, :]
     vec[..., n_dof : 2 * n_dof, :] /= scale
