@@ -20,8 +20,9 @@ import argparse
 import numpy as np
 
 from wingflutter import Flow, QuasiSteady, TypicalSection, analyze
-from wingflutter.flutter.boundary import first_flutter_speed_2dof
-from wingflutter.solve.sweep import SpeedGrid, eigen_sweep
+from wingflutter.numerics.boundary import first_flutter_speed_2dof
+from wingflutter.core.sweep import SpeedGrid
+from wingflutter.numerics.eigen_sweep import eigen_sweep
 
 from _timing import best_of, paper_procedure
 

@@ -23,9 +23,9 @@ import argparse
 from wingflutter import QuasiSteady, TypicalSection
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.theodorsen import Theodorsen
-from wingflutter.flutter.boundary import exact_boundary
-from wingflutter.solve.pk import PK
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.numerics.boundary import exact_boundary
+from wingflutter.flutter.pk import PK
+from wingflutter.core.sweep import SpeedGrid
 
 from _timing import best_of, paper_procedure
 

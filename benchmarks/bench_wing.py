@@ -22,12 +22,12 @@ import argparse
 import numpy as np
 
 from wingflutter.aero.strip import StripJones, StripQuasiSteady, StripTheodorsen
-from wingflutter.flutter.boundary import exact_boundary, kronecker_flutter_speeds
+from wingflutter.numerics.boundary import exact_boundary, kronecker_flutter_speeds
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import RectangularPlanform
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.pk import PK
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.pk import PK
+from wingflutter.core.sweep import SpeedGrid
 from wingflutter.structure.wing_model import Wing
 
 from _timing import best_of_with_result

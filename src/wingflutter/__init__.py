@@ -12,17 +12,17 @@ Quick start::
 
 __version__ = "0.1.0"
 
-from wingflutter._validate import InputError  # noqa: E402
+from wingflutter.core.validate import InputError  # noqa: E402
 from wingflutter.aero.finite_state import Jones, Peters  # noqa: E402
 from wingflutter.aero.quasi_steady import QuasiSteady, Steady  # noqa: E402
 from wingflutter.aero.theodorsen import Theodorsen  # noqa: E402
 from wingflutter.flutter.classify import Classifier  # noqa: E402
 from wingflutter.flutter.result import FlutterResult  # noqa: E402
-from wingflutter.solve.analysis import Flow, analyze  # noqa: E402
-from wingflutter.solve.k_method import KMethod  # noqa: E402
-from wingflutter.solve.p_method import PMethod  # noqa: E402
-from wingflutter.solve.pk import PK  # noqa: E402
-from wingflutter.solve.sweep import SpeedGrid  # noqa: E402
+from wingflutter.flutter.analysis import Flow, analyze  # noqa: E402
+from wingflutter.flutter.k_method import KMethod  # noqa: E402
+from wingflutter.flutter.p_method import PMethod  # noqa: E402
+from wingflutter.flutter.pk import PK  # noqa: E402
+from wingflutter.core.sweep import SpeedGrid  # noqa: E402
 from wingflutter.structure.section import TypicalSection  # noqa: E402
 
 __all__ = [

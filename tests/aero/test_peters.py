@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.peters import peters_circulation, peters_matrices
 from wingflutter.aero.theodorsen_function import theodorsen
 

@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from spectra import spectrum_distance
 from tests.validation_registry import validation
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.quasi_steady import QuasiSteady
 from wingflutter.aero.strip import (
     StripJones,
@@ -27,7 +28,7 @@ from wingflutter.aero.strip import (
 )
 from wingflutter.aero.theodorsen_function import theodorsen
 from wingflutter.geometry import RectangularPlanform, TrapezoidalPlanform
-from wingflutter.solve.state_space import second_order_system
+from wingflutter.core.state_space import second_order_system
 from wingflutter.structure.beam import bending_roots, bending_shapes, torsion_shapes
 from wingflutter.structure.section import TypicalSection
 from wingflutter.structure.wing_model import Wing
@@ -82,9 +83,9 @@ def test_uniform_wing_reproduces_equivalent_typical_section(apparent_mass):
     strip = StripQuasiSteady(apparent_mass=apparent_mass).system(_uniform(), RHO)
     ref = _equivalent_section_system(apparent_mass)
     for u in (0.0, 40.0, 90.0, 137.0, 200.0):
-        got = np.sort_complex(np.linalg.eigvals(strip.matrix(u)))
-        want = np.sort_complex(np.linalg.eigvals(ref.matrix(u)))
-        assert np.max(np.abs(got - want)) <= 1e-10 * np.max(np.abs(want))
+        got = np.linalg.eigvals(strip.matrix(u))
+        want = np.linalg.eigvals(ref.matrix(u))
+        assert spectrum_distance(got, want) <= 1e-10 * np.max(np.abs(want))
 
 
 def _theodorsen_section_q(k, b, a, b_ref, lift_slope=2 * math.pi, circulation=theodorsen):
@@ -206,9 +207,9 @@ def _flutter_root_error(wing, aero, result):
                                       TrapezoidalPlanform(semi_span=L, root_chord=2.4, tip_chord=1.2)])
 def test_finite_state_strip_state_space_and_frequency_domain_agree_at_flutter(planform, aero):
     from wingflutter.flutter.classify import Classifier
-    from wingflutter.solve.analysis import Flow
-    from wingflutter.solve.pk import PK
-    from wingflutter.solve.sweep import SpeedGrid
+    from wingflutter.flutter.analysis import Flow
+    from wingflutter.flutter.pk import PK
+    from wingflutter.core.sweep import SpeedGrid
 
     wing = Wing(planform=planform, bending_modes=2, torsion_modes=2, **PROPS)
     result = PK().analyze(wing, aero, Flow(density=RHO, grid=SpeedGrid(speed_min=5, speed_max=250, speed_step=5)), Classifier())
@@ -248,9 +249,9 @@ def test_peters_uniform_wing_has_one_inflow_group_and_matches_peters_c(states):
             tolerance="0.5 % against the Theodorsen strip result")
 def test_goland_peters_strip_flutter_speed_matches_theodorsen_strip():
     from wingflutter.flutter.classify import Classifier
-    from wingflutter.solve.analysis import Flow
-    from wingflutter.solve.pk import PK
-    from wingflutter.solve.sweep import SpeedGrid
+    from wingflutter.flutter.analysis import Flow
+    from wingflutter.flutter.pk import PK
+    from wingflutter.core.sweep import SpeedGrid
 
     wing = _uniform(3, 3)
     flow = Flow(density=RHO, grid=SpeedGrid(speed_min=100.0, speed_max=180.0, speed_step=2.0))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.theodorsen_function import (
     JONES,
     IndicialApproximation,

@@ -10,12 +10,12 @@ import pytest
 import scipy.linalg
 
 from wingflutter import TypicalSection
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.quasi_steady import QuasiSteady, apparent_mass_matrices
 from wingflutter.aero.theodorsen import Theodorsen, section_aero_matrix
 from wingflutter.aero.theodorsen_function import JONES, theodorsen
-from wingflutter.flutter.boundary import exact_boundary
+from wingflutter.numerics.boundary import exact_boundary
 
 RHO = 1.225
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.campaign.batch import closest_relative_separation, coefficients, section_matrices, solve_batch
 from wingflutter.campaign.runner import compute_chunk
 from wingflutter.campaign.sweep_def import sweep_from_dict

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.campaign.planform_designs import sections_from_wing_arrays
 from wingflutter.campaign.runner import compute_chunk, read_results
 from wingflutter.campaign.sweep_def import load_sweep, sweep_from_dict

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from click.testing import CliRunner
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.campaign.runner import compute_chunk, read_results, run_sweep
 from wingflutter.campaign.sweep_def import sweep_from_dict
 from wingflutter.cli.main import cli

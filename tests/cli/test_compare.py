@@ -7,14 +7,14 @@ import json
 import pytest
 from click.testing import CliRunner
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.theodorsen import Theodorsen
 from wingflutter.cli.main import cli
 from wingflutter.io.case import aero_from_table
-from wingflutter.solve.k_method import KMethod
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.pk import PK
+from wingflutter.flutter.k_method import KMethod
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.flutter.pk import PK
 
 from hp_case import case_toml
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.geometry import (
     PLANFORM_KINDS,
     EllipticalPlanform,

@@ -12,8 +12,8 @@ from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 
 from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, TypicalSection, analyze
-from wingflutter.flutter.boundary import _quadratic_roots, exact_boundary, hurwitz_quadratic
-from wingflutter.solve.sweep import eigen_sweep
+from wingflutter.numerics.boundary import _quadratic_roots, exact_boundary, hurwitz_quadratic
+from wingflutter.numerics.eigen_sweep import eigen_sweep
 
 # Derandomised so CI replays the same examples; no deadline because the first example pays for
 # imports and warm-up; no example database, so runs leave no files behind.

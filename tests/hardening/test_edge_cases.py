@@ -18,7 +18,7 @@ import pytest
 from hardening_support import MODELS, strict_json, tracking_mismatch
 from validation_registry import validation
 from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, TypicalSection, analyze
-from wingflutter.flutter.boundary import divergence_speeds, first_flutter_speed_2dof, hurwitz_flutter_speeds
+from wingflutter.numerics.boundary import divergence_speeds, first_flutter_speed_2dof, hurwitz_flutter_speeds
 
 HP = dict(mass_ratio=20.0, frequency_ratio=0.4, radius_of_gyration_squared=0.24, elastic_axis=-0.2, cg_offset=0.1)
 STEADY_HP_FLUTTER = 1.8425168723825  # U_F / (b omega_alpha), the exact Routh-Hurwitz root (tests/validation)

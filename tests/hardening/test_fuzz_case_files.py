@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 from hardening_support import DEEP
 from validation_registry import validation
 from wingflutter import InputError
-from wingflutter._validate import numerical_range
+from wingflutter.core.validate import numerical_range
 from wingflutter.cli.main import cli
 from wingflutter.io.case import MAX_CASE_BYTES, load_case
 

@@ -35,7 +35,7 @@ from hardening_support import DEEP, strict_json
 from test_fuzz_case_files import FUZZ, VALID, assert_input_error, extreme_floats, to_toml, value, write_case
 from validation_registry import validation
 from wingflutter import InputError
-from wingflutter._validate import numerical_range
+from wingflutter.core.validate import numerical_range
 from wingflutter.campaign.runner import read_results, run_sweep
 from wingflutter.campaign.sweep_def import SWEEPABLE, load_sweep
 from wingflutter.cli.main import cli

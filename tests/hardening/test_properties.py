@@ -20,9 +20,10 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from hardening_support import MODELS, PROPERTY, reduced_sections, resolved, run, section, strict_json, tracking_mismatch
+from spectra import spectrum_distance
 from validation_registry import validation
 from wingflutter import Flow, SpeedGrid, Steady, TypicalSection, analyze
-from wingflutter.flutter.boundary import divergence_speeds, exact_boundary
+from wingflutter.numerics.boundary import divergence_speeds, exact_boundary
 
 model_names = st.sampled_from(sorted(MODELS))
 INVARIANCE_RTOL = 1e-7
@@ -127,9 +128,9 @@ def test_density_and_mass_enter_only_through_mass_ratio(params, model, rho):
     assume(resolved(reference, MODELS[model].system(section(params), 1.0)))
     other = run(params, model, density=rho)
     assert_same(reduced_summary(reference), reduced_summary(other))
-    # Sorted per speed: two real roots born from one pair may be tracked either way round.
-    key = lambda lam: np.sort_complex(np.round(lam, 9))
-    assert key(other.sweep.eigenvalues) == pytest.approx(key(reference.sweep.eigenvalues), abs=1e-8)
+    # Matched per speed: two real roots born from one pair may be tracked either way round.
+    for got, want in zip(other.sweep.eigenvalues, reference.sweep.eigenvalues):
+        assert spectrum_distance(got, want) <= 1e-8
 
 
 @validation(kind="property", source="issue 2 item 5: Routh-Hurwitz / companion-form boundary vs refined sweep",

@@ -14,9 +14,9 @@ from click.testing import CliRunner
 from hardening_support import MODELS, strict_json
 from validation_registry import validation
 from wingflutter import Flow, InputError, QuasiSteady, SpeedGrid, Steady, TypicalSection, analyze
-from wingflutter._validate import finite
+from wingflutter.core.validate import finite
 from wingflutter.cli.main import cli
-from wingflutter.flutter.boundary import exact_boundary, first_flutter_speed_2dof, hurwitz_quadratic
+from wingflutter.numerics.boundary import exact_boundary, first_flutter_speed_2dof, hurwitz_quadratic
 from wingflutter.io.case import case_from_dict, parse_toml
 
 HP = dict(mass_ratio=20.0, frequency_ratio=0.4, radius_of_gyration_squared=0.24, elastic_axis=-0.2, cg_offset=0.1)
@@ -243,7 +243,7 @@ def test_one_way_coupled_crossing_in_a_first_sub_step():
     import numpy as np
 
     from hardening_support import tracking_mismatch
-    from wingflutter.solve.sweep import eigen_sweep
+    from wingflutter.numerics.eigen_sweep import eigen_sweep
 
     system = Steady().system(nondim(**ONE_WAY_CROSSING), 1.0)
     speeds = np.linspace(0.0, 4.0 * math.sqrt(2.0), 101)
@@ -275,7 +275,7 @@ def test_flutter_hump_narrower_than_a_grid_step_is_found():
 def test_pk_mode_pick_is_independent_of_the_unit_of_length():
     """Theodorsen p-k, mu = 158, sigma = 1.125, a = -0.2, x_alpha = 0.266, r^2 = 0.3206, 101 speeds to 4 sqrt(mu)."""
     from wingflutter.aero.theodorsen import Theodorsen
-    from wingflutter.solve.pk import PK
+    from wingflutter.flutter.pk import PK
 
     params = dict(mass_ratio=158.0, frequency_ratio=1.125, elastic_axis=-0.2, cg_offset=0.265625,
                   radius_of_gyration_squared=0.320556640625)

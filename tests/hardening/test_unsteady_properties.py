@@ -20,8 +20,8 @@ from validation_registry import validation
 from wingflutter import Flow, SpeedGrid, analyze
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.theodorsen import Theodorsen
-from wingflutter.flutter.boundary import kronecker_flutter_speeds
-from wingflutter.solve.pk import PK
+from wingflutter.numerics.boundary import kronecker_flutter_speeds
+from wingflutter.flutter.pk import PK
 
 FINITE_STATE = {"jones": Jones(), "peters-6": Peters(states=6)}
 finite_state = st.sampled_from(sorted(FINITE_STATE))

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.structure.beam import bending_roots, bending_shapes, gauss_points, torsion_shapes
 
 LENGTH = 2.5

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tests.validation_registry import validation
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.geometry import EllipticalPlanform, RectangularPlanform, TabulatedPlanform, TrapezoidalPlanform
 from wingflutter.structure.wing import SpanwiseTable
 from wingflutter.structure.wing_model import ChordLaw, Wing

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad, solve_bvp
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.structure.beam import bending_roots, bending_shapes, torsion_shapes
 from wingflutter.structure.wing import (
     SpanwiseTable,

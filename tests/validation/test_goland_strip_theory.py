@@ -14,10 +14,10 @@ from tests.validation_registry import validation
 from wingflutter.aero.strip import StripTheodorsen
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import RectangularPlanform
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.pk import PK
-from wingflutter.solve.sweep import SpeedGrid
-from wingflutter.solve.wing_analysis import analyze_wing
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.pk import PK
+from wingflutter.core.sweep import SpeedGrid
+from wingflutter.flutter.wing_analysis import analyze_wing
 from wingflutter.structure.wing_model import Wing
 
 GOLAND = dict(elastic_axis=-0.34, cg_offset=0.2, mass_per_span=35.71, pitch_inertia=8.64,

@@ -14,7 +14,7 @@ import pytest
 
 from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, analyze
 from tests.validation_registry import validation
-from wingflutter.flutter.boundary import divergence_speeds, hurwitz_flutter_speeds, kronecker_flutter_speeds
+from wingflutter.numerics.boundary import divergence_speeds, hurwitz_flutter_speeds, kronecker_flutter_speeds
 
 
 def _flow(step=0.01, top=4.0):
@@ -76,7 +76,7 @@ def test_quasi_steady_without_apparent_mass_is_unstable_from_zero_speed(hp_secti
 @pytest.mark.parametrize("aero", [Steady(), QuasiSteady(apparent_mass=True)])
 def test_closed_form_boundary_equals_polynomial_roots_and_sweep(hp_section, aero):
     """The quadratic-in-U^2 closed form, the Delta_3 polynomial roots and the refined sweep coincide."""
-    from wingflutter.flutter.boundary import first_flutter_speed_2dof
+    from wingflutter.numerics.boundary import first_flutter_speed_2dof
 
     system = aero.system(hp_section, 1.0)
     closed, omega = first_flutter_speed_2dof(system.second_order)
@@ -88,7 +88,7 @@ def test_closed_form_boundary_equals_polynomial_roots_and_sweep(hp_section, aero
 @validation(kind="edge case", source="P(0) < 0 in the Hurwitz quadratic means instability from U -> 0+",
             tolerance="exact")
 def test_closed_form_boundary_reports_instability_from_zero(hp_section):
-    from wingflutter.flutter.boundary import first_flutter_speed_2dof
+    from wingflutter.numerics.boundary import first_flutter_speed_2dof
 
     speed, _ = first_flutter_speed_2dof(QuasiSteady().system(hp_section, 1.0).second_order)
     assert speed == 0.0

@@ -14,13 +14,13 @@ import pytest
 from tests.validation_registry import validation
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.theodorsen import Theodorsen
-from wingflutter.flutter.boundary import exact_boundary
+from wingflutter.numerics.boundary import exact_boundary
 from wingflutter.flutter.classify import Classifier
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.k_method import KMethod
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.pk import PK
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.k_method import KMethod
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.flutter.pk import PK
+from wingflutter.core.sweep import SpeedGrid
 
 FLOW = Flow(density=1.0, grid=SpeedGrid(speed_min=0.0, speed_max=2.6, speed_step=0.01))
 PETERS_SPEED, PETERS_FREQUENCY = 2.165, 0.6545

@@ -15,8 +15,8 @@ import pytest
 from wingflutter import Flow, QuasiSteady, SpeedGrid, TypicalSection, analyze
 from wingflutter.aero.quasi_steady import apparent_mass_matrices, circulatory_matrices
 from wingflutter.campaign.paper import paper_preset
-from wingflutter.flutter.boundary import exact_boundary
-from wingflutter.solve.state_space import second_order_system
+from wingflutter.numerics.boundary import exact_boundary
+from wingflutter.core.state_space import second_order_system
 from wingflutter.structure.stiffness import Cantilever, Flexible, PaperMapping
 
 GOLAND = dict(semichord=0.9144, mass_per_span=35.71, pitch_inertia=8.64, elastic_axis=-0.34, cg_offset=0.2)

@@ -34,9 +34,9 @@ with :math:`\\dot w = d^T\\ddot q + U s^T\\dot q`; :math:`\\ddot q` is eliminate
 structural equation, which keeps the state matrix polynomial (degree 2) in U.
 
 Either model gives :math:`\\dot x = (A_0 + U A_1 + U^2 A_2)x` with :math:`x = [q, \\dot q, z]`
-(:class:`~wingflutter.solve.state_space.PolynomialSystem` with ``second_order=None``), solved by
+(:class:`~wingflutter.core.state_space.PolynomialSystem` with ``second_order=None``), solved by
 the p-method with exact eigenvalues at every speed; the exact flutter boundary is then the
-Kronecker-sum route of :mod:`wingflutter.flutter.boundary`. Their frequency-domain form (same
+Kronecker-sum route of :mod:`wingflutter.numerics.boundary`. Their frequency-domain form (same
 C(k), for the p-k and k methods) is :meth:`frequency_domain`.
 """
 
@@ -46,12 +46,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import positive
+from wingflutter.core.validate import positive
 from wingflutter.aero.peters import check_states, peters_circulation, peters_matrices
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen import _FrequencyDomainModel
 from wingflutter.aero.theodorsen_function import JONES
-from wingflutter.solve.state_space import PolynomialSystem
+from wingflutter.core.state_space import PolynomialSystem
 
 
 def _downwash_vectors(b: float, a: float):

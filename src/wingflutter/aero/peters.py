@@ -57,7 +57,7 @@ from math import factorial
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive_int
+from wingflutter.core.validate import InputError, positive_int
 from wingflutter.aero.theodorsen_function import _real_array
 
 __all__ = ["MAX_PETERS_STATES", "check_states", "peters_circulation", "peters_matrices"]

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive
-from wingflutter.solve.state_space import PolynomialSystem, second_order_system
+from wingflutter.core.validate import InputError, positive
+from wingflutter.core.state_space import PolynomialSystem, second_order_system
 
 TWO_PI = 2.0 * math.pi
 

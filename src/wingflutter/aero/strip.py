@@ -28,7 +28,7 @@ Models
     :math:`q = \\hat q e^{i\\omega t}` the left-hand-side loads are
     :math:`U^2[-\\kappa^2 M_{nc} + i\\kappa C_{nc} + C(k_{loc})(K_c + i\\kappa C_c)]\\hat q`,
     :math:`\\kappa = k/b_{ref}` [1/m], so that
-    :math:`F = \\tfrac12\\rho U^2 Q(k)\\hat q` (:mod:`wingflutter.solve.frequency_domain`) with
+    :math:`F = \\tfrac12\\rho U^2 Q(k)\\hat q` (:mod:`wingflutter.core.frequency_domain`) with
 
     .. math::
 
@@ -54,12 +54,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive
+from wingflutter.core.validate import InputError, positive
 from wingflutter.aero.peters import check_states, peters_circulation, peters_matrices
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen_function import JONES, theodorsen
-from wingflutter.solve.frequency_domain import FrequencyDomainSystem
-from wingflutter.solve.state_space import PolynomialSystem, second_order_system
+from wingflutter.core.frequency_domain import FrequencyDomainSystem
+from wingflutter.core.state_space import PolynomialSystem, second_order_system
 from wingflutter.structure.wing import ModalMatrices, project_section_matrix
 
 TIP_LOSS_LAWS = ("none", "elliptic")
@@ -297,7 +297,7 @@ class StripTheodorsen(_StripModel):
         self._check_options()
 
     def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
-        """:class:`~wingflutter.solve.frequency_domain.FrequencyDomainSystem` with the module's Q(k)."""
+        """:class:`~wingflutter.core.frequency_domain.FrequencyDomainSystem` with the module's Q(k)."""
         s = self.strip_matrices(wing, density, apparent_mass=True)
         b_ref = wing.reference_semichord()
         # Strips of equal semichord share one C(k); a uniform wing needs a single evaluation.

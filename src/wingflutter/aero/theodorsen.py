@@ -12,7 +12,7 @@ side are
 with the apparent-mass matrices :math:`M_{nc}, C_{nc}` and the circulatory matrices
 :math:`C_c, K_c` of :mod:`wingflutter.aero.quasi_steady` and the circulation function
 :math:`C(k)`. Substituting :math:`\\omega = kU/b`, the generalised aerodynamic force
-:math:`F = \\tfrac12\\rho U^2 Q(k)\\hat q` of :mod:`wingflutter.solve.frequency_domain` has
+:math:`F = \\tfrac12\\rho U^2 Q(k)\\hat q` of :mod:`wingflutter.core.frequency_domain` has
 
 .. math::
 
@@ -31,10 +31,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive
+from wingflutter.core.validate import InputError, positive
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen_function import theodorsen
-from wingflutter.solve.frequency_domain import FrequencyDomainSystem
+from wingflutter.core.frequency_domain import FrequencyDomainSystem
 
 
 def section_aero_matrix(k, semichord: float, elastic_axis: float, density: float, circulation, lift_slope: float = TWO_PI):

@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.special import hankel2
 
-from wingflutter._validate import InputError, finite, positive
+from wingflutter.core.validate import InputError, finite, positive
 
 __all__ = [
     "JONES",

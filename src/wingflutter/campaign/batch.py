@@ -2,7 +2,7 @@
 
 For the steady and quasi-steady models the characteristic polynomial of a plunge-pitch section,
 :math:`\\det(M s^2 + U C s + K_0 + U^2 K_2) = a_4 s^4 + a_3 s^3 + a_2 s^2 + a_1 s + a_0`
-(:mod:`wingflutter.flutter.boundary`), has coefficients polynomial in U with :math:`W = U^2`
+(:mod:`wingflutter.numerics.boundary`), has coefficients polynomial in U with :math:`W = U^2`
 [m^2/s^2]:
 
 .. math::
@@ -12,7 +12,7 @@ For the steady and quasi-steady models the characteristic polynomial of a plunge
 
 with :math:`d_3 = D(M, C)`, :math:`e_0 = D(M, K_0)`, :math:`e_2 = D(M, K_2) + |C|`,
 :math:`f_1 = D(C, K_0)`, :math:`f_3 = D(C, K_2)`, :math:`g_0 = |K_0|`, :math:`g_2 = D(K_0, K_2)`,
-:math:`g_4 = |K_2|` and the mixed determinant D of :mod:`wingflutter.flutter.boundary`.
+:math:`g_4 = |K_2|` and the mixed determinant D of :mod:`wingflutter.numerics.boundary`.
 
 **Flutter, damped models.** The Hurwitz determinant
 :math:`\\Delta_3 = a_3 a_2 a_1 - a_4 a_1^2 - a_3^2 a_0 = U^2 Q(W)`, where Q is a *quadratic* in W

@@ -18,7 +18,7 @@ import logging
 import os
 import time
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 
 RETRIES = 2
 CONNECT_TIMEOUT = 10

@@ -36,7 +36,7 @@ import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from wingflutter._validate import positive
+from wingflutter.core.validate import positive
 from wingflutter.aero.quasi_steady import QuasiSteady
 from wingflutter.campaign._csv import csv_text
 from wingflutter.flutter.classify import Classifier
@@ -50,9 +50,9 @@ from wingflutter.geometry import (
     integrate_planform,
 )
 from wingflutter.geometry.consistency import format_quantity, relative_difference
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.core.sweep import SpeedGrid
 from wingflutter.structure.from_wing import section_from_wing
 from wingflutter.structure.section import TypicalSection
 from wingflutter.structure.stiffness import Cantilever, Flexible, PaperMapping

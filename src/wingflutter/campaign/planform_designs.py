@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.geometry import planform_from_dict
 from wingflutter.io.planform_case import (GEOMETRY_KEYS, PLANFORM_KINDS, PROPERTY_KEYS, WHERE, check_table,
                                           mapping_name, planform_kind)

@@ -36,11 +36,11 @@ from wingflutter.aero.theodorsen import Theodorsen
 from wingflutter.campaign._csv import csv_text
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import EllipticalPlanform, Planform, RectangularPlanform, TrapezoidalPlanform
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.pk import PK
-from wingflutter.solve.sweep import SpeedGrid
-from wingflutter.solve.wing_analysis import WingMethod
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.flutter.pk import PK
+from wingflutter.core.sweep import SpeedGrid
+from wingflutter.flutter.wing_analysis import WingMethod
 from wingflutter.structure.section import TypicalSection
 from wingflutter.structure.stiffness import cantilever_frequencies
 from wingflutter.structure.wing_model import Wing

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive_int
+from wingflutter.core.validate import InputError, positive_int
 from wingflutter.campaign.batch import MECHANISMS, STATUSES, solve_batch
 from wingflutter.campaign.sweep_def import SweepDefinition, design_arrays
 from wingflutter.io.case import case_from_dict

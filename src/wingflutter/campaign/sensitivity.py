@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.campaign.batch import coefficients, hurwitz_quadratic, section_matrices, solve_batch
 from wingflutter.campaign.sweep_def import SWEEPABLE, design_tables
 from wingflutter.io.case import case_from_dict

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.campaign import planform_designs
 from wingflutter.campaign.batch import MODELS
 from wingflutter.io.case import (AERO_KEYS, FLOW_KEYS, SECTION_KEYS, aero_from_table, case_from_dict, check_keys,

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import click
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 
 EXIT_INPUT = 2
 

@@ -40,9 +40,9 @@ def comparison_models(case):
     from wingflutter.aero.finite_state import Jones, Peters
     from wingflutter.aero.quasi_steady import QuasiSteady, Steady
     from wingflutter.aero.theodorsen import Theodorsen
-    from wingflutter.solve.k_method import KMethod
-    from wingflutter.solve.p_method import PMethod
-    from wingflutter.solve.pk import PK
+    from wingflutter.flutter.k_method import KMethod
+    from wingflutter.flutter.p_method import PMethod
+    from wingflutter.flutter.pk import PK
 
     raw = case.raw.get("aero", {})
     slope = {"lift_slope": float(raw["lift_slope"])} if "lift_slope" in raw else {}
@@ -65,10 +65,10 @@ def comparison_models(case):
 def _wing_models(raw: dict, slope: dict, pk_options: dict, states: int):
     """:func:`comparison_models` of a ``[wing]`` case: strip theory, each model with its method."""
     from wingflutter.aero.strip import StripJones, StripPeters, StripQuasiSteady, StripSteady, StripTheodorsen
-    from wingflutter.solve.k_method import KMethod
-    from wingflutter.solve.p_method import PMethod
-    from wingflutter.solve.pk import PK
-    from wingflutter.solve.wing_analysis import WingMethod
+    from wingflutter.flutter.k_method import KMethod
+    from wingflutter.flutter.p_method import PMethod
+    from wingflutter.flutter.pk import PK
+    from wingflutter.flutter.wing_analysis import WingMethod
 
     options = {**slope, **{k: raw[k] for k in ("finite_span", "tip_loss") if k in raw}}
     p, pk, k = (WingMethod(method=m) for m in (PMethod(), PK(**pk_options), KMethod()))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import click
+import matplotlib
 
 from wingflutter import __version__
 from wingflutter.cli.compare_cmd import compare_command
@@ -28,6 +29,9 @@ cli.add_command(planform_command)
 
 def main() -> None:
     """Console-script entry point."""
+    # The command line only writes figure files: a non-interactive backend, chosen here and
+    # nowhere else, so the library leaves the choice to the user's own session.
+    matplotlib.use("Agg")
     cli(prog_name="wingflutter")
 
 

@@ -13,7 +13,7 @@ from wingflutter.cli.common import input_errors
 
 def check_options(speed_step: float, aspect_ratios: tuple[float, ...]) -> None:
     """Refuse NaN options, which click's range checks let through (every comparison with NaN is false)."""
-    from wingflutter._validate import InputError
+    from wingflutter.core.validate import InputError
 
     if not math.isfinite(speed_step):
         raise InputError(f"--speed-step must be a finite speed step [m/s], got {speed_step!r}")
@@ -28,7 +28,7 @@ def check_writable(out: Path) -> None:
     The nearest existing ancestor of ``out`` must be a folder this process may write into
     (``out`` itself, when it exists, must be a folder).
     """
-    from wingflutter._validate import InputError
+    from wingflutter.core.validate import InputError
 
     folder = Path(out).absolute()
     while not folder.exists() and folder != folder.parent:

@@ -9,7 +9,7 @@ import click
 
 from wingflutter.cli.common import emit_json, input_errors, summary_lines, write_outputs
 from wingflutter.io.case import case_from_dict, load_case, parse_toml
-from wingflutter._validate import numerical_range
+from wingflutter.core.validate import numerical_range
 from wingflutter.io.export import provenance
 
 
@@ -66,7 +66,7 @@ def demo_command(out: Path, as_json: bool) -> None:
 def _demo_unsteady_comparison(case) -> None:
     """One line that shows how far the paper's quasi-steady answer is from unsteady theory."""
     from wingflutter.aero.theodorsen import Theodorsen
-    from wingflutter.solve.pk import PK
+    from wingflutter.flutter.pk import PK
 
     from dataclasses import replace
 

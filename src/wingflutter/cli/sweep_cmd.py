@@ -47,7 +47,7 @@ def write_map(definition, table_path: Path, out: Path) -> Path | None:
 
 def check_options(chunk_size: int | None, workers: int | None) -> None:
     """Refuse a ``--chunk-size`` or ``--workers`` out of range before anything is read or written."""
-    from wingflutter._validate import InputError
+    from wingflutter.core.validate import InputError
     from wingflutter.campaign.runner import MAX_CHUNK_SIZE
 
     if chunk_size is not None and not 1 <= chunk_size <= MAX_CHUNK_SIZE:
@@ -130,7 +130,7 @@ def sweep_command(sweep_file: Path, out: Path, fmt_name: str, scheduler, resume:
     planform_section.planform), also writes flutter_map.png: U_F contours over them, one panel
     per planform.
     """
-    from wingflutter._validate import InputError
+    from wingflutter.core.validate import InputError
     from wingflutter.campaign.runner import check_format, run_sweep
     from wingflutter.campaign.sweep_def import load_sweep
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from wingflutter._validate import in_range
+from wingflutter.core.validate import in_range
 
 
 @dataclass(frozen=True, kw_only=True)

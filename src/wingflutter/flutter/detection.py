@@ -20,9 +20,9 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq, minimize_scalar
 
-from wingflutter.flutter.boundary import divergence_speeds
-from wingflutter.solve.state_space import PolynomialSystem
-from wingflutter.solve.sweep import Sweep
+from wingflutter.numerics.boundary import divergence_speeds
+from wingflutter.core.state_space import PolynomialSystem
+from wingflutter.core.sweep import Sweep
 
 UNSTABLE_TOL = 1e-9
 REFINE_RTOL = 1e-10

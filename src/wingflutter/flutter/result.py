@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 from wingflutter.flutter.detection import Coalescence, Crossing
-from wingflutter.solve.sweep import Sweep
+from wingflutter.core.sweep import Sweep
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
-from .._validate import InputError
+from wingflutter.core.validate import InputError
 
 
 @dataclass(frozen=True)

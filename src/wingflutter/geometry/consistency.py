@@ -12,7 +12,7 @@ import difflib
 import math
 from dataclasses import dataclass
 
-from .._validate import InputError, finite
+from wingflutter.core.validate import InputError, finite
 
 #: Relative tolerance below which a stated value is taken to agree with the computed one.
 #: 0.5 % covers rounding of published data to three significant figures.

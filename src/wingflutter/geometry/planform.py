@@ -32,7 +32,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.integrate import quad
 
-from .._validate import InputError, finite_array, in_range, positive
+from wingflutter.core.validate import InputError, finite_array, in_range, positive
 from ._inputs import Rule, resolve
 from .consistency import (
     DEFAULT_RTOL,

@@ -3,7 +3,7 @@
 A case file has the tables ``[section]`` (or ``[wing]``), ``[flow]`` and ``[aero]``. Every key is
 checked: an unknown key is an error that names the nearest valid key, a missing or conflicting
 key is an error that says which keys would do, and every value is validated by the dataclass it
-builds. Errors are :class:`~wingflutter._validate.InputError` with one-line messages naming the
+builds. Errors are :class:`~wingflutter.core.validate.InputError` with one-line messages naming the
 key (``section.mass_ratio``) and its value.
 """
 
@@ -15,12 +15,12 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from wingflutter._validate import InputError, numerical_range
+from wingflutter.core.validate import InputError, numerical_range
 from wingflutter.aero.quasi_steady import QuasiSteady, Steady
 from wingflutter.flutter.classify import Classifier
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.core.sweep import SpeedGrid
 from wingflutter.structure.section import TypicalSection
 
 if sys.version_info >= (3, 11):
@@ -223,8 +223,8 @@ def aero_from_table(table: dict):
     """
     from wingflutter.aero.finite_state import Jones, Peters
     from wingflutter.aero.theodorsen import Theodorsen
-    from wingflutter.solve.k_method import KMethod
-    from wingflutter.solve.pk import PK
+    from wingflutter.flutter.k_method import KMethod
+    from wingflutter.flutter.pk import PK
 
     where = "aero"
     check_keys(table, AERO_KEYS, where)

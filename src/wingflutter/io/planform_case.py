@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 
-from wingflutter._validate import InputError, numerical_range
+from wingflutter.core.validate import InputError, numerical_range
 from wingflutter.io.case import Case, aero_from_table, check_keys, flow_from_table, number, suggest
 from wingflutter.structure.from_wing import PAPER_RADIUS_OF_GYRATION_SQUARED, section_from_planform
 from wingflutter.structure.stiffness import MAPPINGS, Flexible

@@ -30,12 +30,12 @@ and Peters: most lag-state groups of a tapered wing, default 8); ``lift_slope`` 
 
 from __future__ import annotations
 
-from wingflutter._validate import InputError, numerical_range
+from wingflutter.core.validate import InputError, numerical_range
 from wingflutter.aero.strip import TIP_LOSS_LAWS, StripJones, StripPeters, StripQuasiSteady, StripSteady, StripTheodorsen
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import planform_from_dict
 from wingflutter.io.case import Case, check_keys, flow_from_table, key_name, number, suggest
-from wingflutter.solve.wing_analysis import WingMethod
+from wingflutter.flutter.wing_analysis import WingMethod
 from wingflutter.structure.wing import SpanwiseTable
 from wingflutter.structure.wing_model import ChordLaw, Wing
 
@@ -208,15 +208,15 @@ def wing_aero_from_table(table: dict):
 
 def _method(name: str):
     if name == "p":
-        from wingflutter.solve.p_method import PMethod
+        from wingflutter.flutter.p_method import PMethod
 
         return PMethod()
     if name == "pk":
-        from wingflutter.solve.pk import PK
+        from wingflutter.flutter.pk import PK
 
         return PK()
     try:
-        from wingflutter.solve.k_method import KMethod
+        from wingflutter.flutter.k_method import KMethod
     except ImportError:
         raise InputError("aero.method \"k\" is not available in this version; use \"pk\"") from None
     return KMethod()

@@ -9,10 +9,7 @@ envelope is drawn as an upward arrow at the top of the axes.
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg", force=False)
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
 # Fixed colours keep a planform recognisable across plots that show different subsets.

@@ -6,10 +6,7 @@ Each model has one colour; its modes share it and are told apart by line style.
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg", force=False)
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 STYLES = ("-", "--", ":", "-.")
 

@@ -2,16 +2,13 @@
 
 Amplitudes |w(y)| / b_ref [-] and |theta(y)| [rad] (one scale: the mode is normalised on the
 larger of the two) in the upper panel, their phases [deg] in the lower one, drawn only where the
-amplitude exceeds 1e-6 of its peak (the phase of the clamped root is undefined) (see :class:`~wingflutter.solve.wing_analysis.FlutterModeShape` for the normalisation).
+amplitude exceeds 1e-6 of its peak (the phase of the clamped root is undefined) (see :class:`~wingflutter.flutter.wing_analysis.FlutterModeShape` for the normalisation).
 """
 
 from __future__ import annotations
 
-import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
-
-matplotlib.use("Agg", force=False)
-import matplotlib.pyplot as plt  # noqa: E402
 
 
 def plot_mode_shape(shape, *, ax=None, title: str | None = None):

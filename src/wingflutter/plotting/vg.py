@@ -6,11 +6,8 @@ Damping is shown as sigma = Re(lambda) [1/s] and as g = 2 sigma / omega [-]; pos
 
 from __future__ import annotations
 
-import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
-
-matplotlib.use("Agg", force=False)
-import matplotlib.pyplot as plt  # noqa: E402
 
 
 def plot_vg(result, *, ax=None, damping: str = "both", title: str | None = None):

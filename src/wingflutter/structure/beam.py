@@ -51,7 +51,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from wingflutter._validate import InputError, finite_array, positive, positive_int
+from wingflutter.core.validate import InputError, finite_array, positive, positive_int
 
 _SPAN_SLACK = 1e-12
 """Relative tolerance on ``y`` outside ``[0, L]`` (round-off in callers' station arithmetic)."""

@@ -24,7 +24,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from wingflutter._validate import InputError, finite_array, positive
+from wingflutter.core.validate import InputError, finite_array, positive
 from wingflutter.geometry import Planform, planform_from_dict
 from wingflutter.structure.section import TypicalSection
 from wingflutter.structure.stiffness import Flexible, Rigid

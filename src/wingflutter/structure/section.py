@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter._validate import InputError, finite, non_negative, positive
+from wingflutter.core.validate import InputError, finite, non_negative, positive
 
 DOF_NAMES = ("plunge", "pitch")
 

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wingflutter._validate import InputError, non_negative, positive
+from wingflutter.core.validate import InputError, non_negative, positive
 
 __all__ = [
     "CLAMPED_FREE_BETA1_L",

@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from wingflutter._validate import InputError, finite, finite_array, positive, positive_int
+from wingflutter.core.validate import InputError, finite, finite_array, positive, positive_int
 from wingflutter.structure.beam import bending_roots, bending_shapes, gauss_points, torsion_shapes
 
 _COVER_SLACK = 1e-9

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from wingflutter._validate import InputError, finite, positive, positive_int
+from wingflutter.core.validate import InputError, finite, positive, positive_int
 from wingflutter.geometry.planform import Planform, RectangularPlanform, TabulatedPlanform, TrapezoidalPlanform
 from wingflutter.structure.wing import (
     InVacuoModes,

@@ -2,7 +2,7 @@
 
 Applies to every model with a state-space form (steady, quasi-steady, finite-state). The
 tracked sweep gives the V-g / V-f diagrams; each damping crossing is refined by root finding;
-the exact boundary (Routh-Hurwitz or bialternate sum, :mod:`wingflutter.flutter.boundary`) is
+the exact boundary (Routh-Hurwitz or bialternate sum, :mod:`wingflutter.numerics.boundary`) is
 computed beside it and must agree with the refined sweep. Where the grid steps over a flutter
 region narrower than one step, speeds bracketing the exact boundary points are added to the
 grid, so the sweep resolves it too (and the result says so in its notes).
@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter.flutter.boundary import divergence_speeds, exact_boundary, first_flutter_speed_2dof
+from wingflutter.numerics.boundary import divergence_speeds, exact_boundary, first_flutter_speed_2dof
 from wingflutter.flutter.detection import Coalescence, closest_approach, find_crossings, unstable_at_start
 from wingflutter.flutter.result import FlutterResult, humps_from, reference_of
-from wingflutter.solve.sweep import eigen_sweep
+from wingflutter.numerics.eigen_sweep import eigen_sweep
 
 
 # The bialternate-sum boundary solves a generalised eigenproblem of size n(n-1); past this many
@@ -158,7 +158,7 @@ def _exact_flutter(system, flow):
     """First destabilising exact flutter boundary in the envelope (None if unavailable).
 
     2-DOF second-order systems use the closed form of
-    :func:`~wingflutter.flutter.boundary.first_flutter_speed_2dof`; others the Kronecker sum.
+    :func:`~wingflutter.numerics.boundary.first_flutter_speed_2dof`; others the Kronecker sum.
     """
     lo, hi = flow.grid.speed_min, flow.grid.speed_max
     form = system.second_order

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from wingflutter._validate import InputError, numerical_range, positive
+from wingflutter.core.validate import InputError, numerical_range, positive
 from wingflutter.aero.quasi_steady import QuasiSteady
 from wingflutter.flutter.classify import Classifier
 from wingflutter.flutter.result import FlutterResult
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.core.sweep import SpeedGrid
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -43,7 +43,7 @@ def analyze(structure, *, aero=None, method=None, flow=None, classifier=None) ->
     aero : aerodynamic model, optional
         Strategy object, default :class:`~wingflutter.aero.quasi_steady.QuasiSteady`.
     method : solution method, optional
-        Strategy object, default :class:`~wingflutter.solve.p_method.PMethod`.
+        Strategy object, default :class:`~wingflutter.flutter.p_method.PMethod`.
     flow : Flow, optional
         Density and speed envelope, default sea level, 0-250 m/s at 0.1 m/s.
     classifier : Classifier, optional

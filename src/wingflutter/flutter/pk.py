@@ -21,7 +21,7 @@ Every mode of every speed is solved in one batched :func:`numpy.linalg.eig` call
 Each mode is warm-started from the previous speed (its frequency extrapolated linearly) and
 picks, among the eigenvalues with :math:`\\omega > 0`, the one whose eigenvector correlates best
 with the mode's eigenvector at the previous speed (the criterion of
-:mod:`wingflutter.solve.tracking`). A mode whose iteration does not converge within
+:mod:`wingflutter.numerics.tracking`). A mode whose iteration does not converge within
 ``max_iterations`` (or whose residual fails to halve six iterations in a row: no fixed point),
 whose frequency vanishes, or which lands on another mode's root is flagged at that speed; the result then says so in its notes and reports no
 flutter speed unless every point up to the flutter crossing converged.
@@ -38,12 +38,12 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
-from wingflutter._validate import InputError, positive, positive_int
+from wingflutter.core.validate import InputError, positive, positive_int
 from wingflutter.flutter.detection import UNSTABLE_TOL, Crossing, closest_approach
 from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
-from wingflutter.solve.frequency_domain import FrequencyDomainSystem
-from wingflutter.solve.sweep import Sweep
-from wingflutter.solve.tracking import EIGENVALUE_WEIGHT, correlation_vectors
+from wingflutter.core.frequency_domain import FrequencyDomainSystem
+from wingflutter.core.sweep import Sweep
+from wingflutter.numerics.tracking import EIGENVALUE_WEIGHT, correlation_vectors
 
 REFINE_RTOL = 1e-10
 # Reduced frequencies are kept above this floor so that Q_I / k stays finite as a mode's
@@ -57,7 +57,7 @@ ZERO_SPEED = 1e-7
 
 @dataclass(frozen=True)
 class PKSweep(Sweep):
-    """A :class:`~wingflutter.solve.sweep.Sweep` with the p-k iteration record per point.
+    """A :class:`~wingflutter.numerics.eigen_sweep.Sweep` with the p-k iteration record per point.
 
     Attributes
     ----------

@@ -1,21 +1,21 @@
-"""Tests of the k (V-g) method (solve/k_method.py) on the Hodges & Pierce section (benchmarks.md sec. 1)."""
+"""Tests of the k (V-g) method (flutter/k_method.py) on the Hodges & Pierce section (benchmarks.md sec. 1)."""
 
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.finite_state import Peters
 from wingflutter.aero.quasi_steady import QuasiSteady
 from wingflutter.aero.theodorsen import Theodorsen
 from wingflutter.flutter.classify import Classifier
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.k_method import KMethod, KSweep
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.k_method import KMethod, KSweep
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.core.sweep import SpeedGrid
 
 from hp_case import SEA_LEVEL_DENSITY
 
-RHO = SEA_LEVEL_DENSITY  # that of the shared ``section`` fixture (tests/solve/conftest.py)
+RHO = SEA_LEVEL_DENSITY  # that of the shared ``section`` fixture (tests/flutter/conftest.py)
 FLOW = Flow(density=RHO, grid=SpeedGrid(speed_min=0.0, speed_max=130.0, speed_step=0.5))
 
 

@@ -5,9 +5,9 @@ import pytest
 import scipy.linalg
 
 from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, TypicalSection, analyze
-from wingflutter.solve.state_space import PolynomialSystem
-from wingflutter.solve.sweep import eigen_sweep
-from wingflutter.solve.tracking import track
+from wingflutter.core.state_space import PolynomialSystem
+from wingflutter.numerics.eigen_sweep import eigen_sweep
+from wingflutter.numerics.tracking import track
 
 
 def test_zero_speed_eigenvalues_are_coupled_in_vacuo_frequencies(hp_section):

@@ -63,8 +63,8 @@ import scipy.linalg
 from scipy.optimize import brentq
 from numpy.polynomial import polynomial as P
 
-from wingflutter._validate import InputError
-from wingflutter.solve.state_space import PolynomialSystem, SecondOrderForm
+from wingflutter.core.validate import InputError
+from wingflutter.core.state_space import PolynomialSystem, SecondOrderForm
 
 ROOT_IMAG_TOL = 1e-7
 # Below this reciprocal condition number the reduced-time pencil's roots are noise (Peters strip

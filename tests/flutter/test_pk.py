@@ -1,22 +1,22 @@
-"""Tests of the p-k method (solve/pk.py) on the Hodges & Pierce section (benchmarks.md sec. 1)."""
+"""Tests of the p-k method (flutter/pk.py) on the Hodges & Pierce section (benchmarks.md sec. 1)."""
 
 import numpy as np
 import pytest
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.quasi_steady import Steady
 from wingflutter.aero.theodorsen import Theodorsen
 from wingflutter.flutter.classify import Classifier
 from wingflutter.flutter.result import Reference
-from wingflutter.solve.analysis import Flow
-from wingflutter.solve.p_method import PMethod
-from wingflutter.solve.pk import PK, PKSweep
-from wingflutter.solve.sweep import SpeedGrid
+from wingflutter.flutter.analysis import Flow
+from wingflutter.flutter.p_method import PMethod
+from wingflutter.flutter.pk import PK, PKSweep
+from wingflutter.core.sweep import SpeedGrid
 
 from hp_case import SEA_LEVEL_DENSITY
 
-RHO = SEA_LEVEL_DENSITY  # that of the shared ``section`` fixture (tests/solve/conftest.py)
+RHO = SEA_LEVEL_DENSITY  # that of the shared ``section`` fixture (tests/flutter/conftest.py)
 FLOW = Flow(density=RHO, grid=SpeedGrid(speed_min=0.0, speed_max=130.0, speed_step=0.5))
 
 

@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 
 from hp_case import HP
+from spectra import spectrum_distance
 from wingflutter import QuasiSteady, TypicalSection
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.strip import StripJones, StripQuasiSteady
-from wingflutter.flutter.boundary import bialternate_sum, kronecker_flutter_speeds, reduced_time_form
+from wingflutter.numerics.boundary import bialternate_sum, kronecker_flutter_speeds, reduced_time_form
 from wingflutter.geometry import RectangularPlanform, TrapezoidalPlanform
 from wingflutter.structure.wing_model import Wing
 
@@ -48,8 +49,7 @@ def test_bialternate_sum_eigenvalues_are_the_pairwise_sums():
     a = rng.normal(size=(6, 6))
     lam = np.linalg.eigvals(a)
     i, j = np.tril_indices(6, -1)
-    expected = np.sort_complex(lam[i] + lam[j])
-    assert np.sort_complex(np.linalg.eigvals(bialternate_sum(a))) == pytest.approx(expected, abs=1e-10)
+    assert spectrum_distance(np.linalg.eigvals(bialternate_sum(a)), lam[i] + lam[j]) <= 1e-10
 
 
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
@@ -57,9 +57,9 @@ def test_reduced_time_form_has_the_eigenvalues_of_a_over_u(name):
     system = SYSTEMS[name]()
     b0, b2 = reduced_time_form(system)
     for u in (3.0, 80.0, 400.0):
-        lam = np.sort_complex(np.linalg.eigvals(system.matrix(u)) / u)
-        p = np.sort_complex(np.linalg.eigvals(b0 + b2 / u**2))
-        assert p == pytest.approx(lam, abs=1e-9 * np.max(np.abs(lam)))
+        lam = np.linalg.eigvals(system.matrix(u)) / u
+        p = np.linalg.eigvals(b0 + b2 / u**2)
+        assert spectrum_distance(p, lam) <= 1e-9 * np.max(np.abs(lam))
 
 
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
@@ -90,7 +90,7 @@ def test_system_without_reduced_form_uses_the_companion_route():
 
 def test_numerically_singular_pencil_falls_back_or_refuses(monkeypatch):
     """Below MIN_RCOND small systems take the quadratic route; large ones refuse rather than guess."""
-    from wingflutter.flutter import boundary
+    from wingflutter.numerics import boundary
 
     system = SYSTEMS["jones section"]()
     expected = kronecker_flutter_speeds(system)

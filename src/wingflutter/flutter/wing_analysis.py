@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from wingflutter._validate import InputError, positive_int
+from wingflutter.core.validate import InputError, positive_int
 from wingflutter.flutter.classify import Classifier
 from wingflutter.flutter.result import FlutterResult
 from wingflutter.structure.wing import InVacuoModes
@@ -47,10 +47,10 @@ def _default_method(aero):
     # exactly, without the lag-state sweep and bialternate boundary whose cost grows fast with
     # the state count (n + n N per semichord group for Peters).
     if hasattr(aero, "system") and not isinstance(aero, (StripJones, StripPeters)):
-        from wingflutter.solve.p_method import PMethod
+        from wingflutter.flutter.p_method import PMethod
 
         return PMethod()
-    from wingflutter.solve.pk import PK
+    from wingflutter.flutter.pk import PK
 
     return PK()
 
@@ -252,7 +252,7 @@ def analyze_wing(wing: Wing, *, aero=None, method=None, flow=None, classifier=No
     WingAnalysis
     """
     from wingflutter.aero.strip import StripTheodorsen
-    from wingflutter.solve.analysis import Flow
+    from wingflutter.flutter.analysis import Flow
 
     aero = StripTheodorsen() if aero is None else aero
     flow = Flow() if flow is None else flow

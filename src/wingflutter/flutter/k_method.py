@@ -20,7 +20,7 @@ Dividing by :math:`\\omega^2` gives the complex generalised eigenvalue problem
 so that :math:`\\omega = 1/\\sqrt{\\operatorname{Re} Z}` [rad/s],
 :math:`g = \\operatorname{Im} Z / \\operatorname{Re} Z` and :math:`U = \\omega b_{ref}/k` [m/s].
 g is the structural damping the motion would need to be neutral; g > 0 means the real structure
-(g = 0) is unstable, the convention of :mod:`wingflutter.solve.sweep`. Only g = 0 has physical
+(g = 0) is unstable, the convention of :mod:`wingflutter.numerics.eigen_sweep`. Only g = 0 has physical
 meaning: there the k and p-k equations coincide, so both give the same flutter point. The branch
 g(k) of each mode is tracked by eigenvector correlation, and each sign change of g is refined by
 Brent's method in k. A viscous structural damping matrix D is not part of the formulation and is
@@ -38,13 +38,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import brentq
 
-from wingflutter._validate import InputError, positive_int
+from wingflutter.core.validate import InputError, positive_int
 from wingflutter.flutter.detection import Crossing
 from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
-from wingflutter.solve.frequency_domain import FrequencyDomainSystem
-from wingflutter.solve.pk import coalescence_on, divergence_from_static, in_vacuo
-from wingflutter.solve.sweep import Sweep
-from wingflutter.solve.tracking import track
+from wingflutter.core.frequency_domain import FrequencyDomainSystem
+from wingflutter.flutter.pk import coalescence_on, divergence_from_static, in_vacuo
+from wingflutter.core.sweep import Sweep
+from wingflutter.numerics.tracking import track
 
 REFINE_RTOL = 1e-12
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from wingflutter import Jones, QuasiSteady, Steady, TypicalSection
-from wingflutter.solve.state_space import PolynomialSystem
-from wingflutter.solve.sweep import SPLIT_STEP, _slopes, _slopes_2dof, _split_double_roots, eigen_sweep
-from wingflutter.solve.tracking import tangent_permutations
+from wingflutter.core.state_space import PolynomialSystem
+from wingflutter.numerics.eigen_sweep import SPLIT_STEP, _slopes, _slopes_2dof, _split_double_roots, eigen_sweep
+from wingflutter.numerics.tracking import tangent_permutations
 
 # Parallel eigenvectors: every root correlates perfectly with every root of its own half-plane.
 PARALLEL = np.array([[[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0], [1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0]]])

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wingflutter._validate import InputError
+from wingflutter.core.validate import InputError
 
 
 @dataclass(frozen=True)

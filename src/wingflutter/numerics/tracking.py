@@ -48,7 +48,7 @@ and the whole run keeps the rules used without derivatives: the MAC pairing, and
 steps the linear prediction :math:`2\\lambda_k - \\lambda_{k-1}` from the previous speed, whose
 pairings of consecutive steps hang together. Where a crossing falls exactly on a speed the matrix
 is defective there; the derivative callback then gives the two branches' one-sided slopes (see
-:mod:`wingflutter.solve.sweep`).
+:mod:`wingflutter.numerics.eigen_sweep`).
 """
 
 from __future__ import annotations

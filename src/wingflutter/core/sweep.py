@@ -1,0 +1,108 @@
+"""The airspeed grid and the tracked sweep: the data every solver returns and every layer reads.
+
+Sign conventions: :math:`\\sigma` [1/s] is the real part of an eigenvalue, positive = growing =
+unstable; :math:`\\omega` [rad/s] the imaginary part; the NASTRAN-style damping is
+:math:`g = 2\\sigma/\\omega` (positive = unstable).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.core.validate import InputError, finite, non_negative, positive
+
+MAX_GRID_POINTS = 2_000_000
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpeedGrid:
+    """Uniform airspeed grid ``speed_min, speed_min + speed_step, ..., speed_max`` [m/s].
+
+    The default is the seed paper's sweep, 0 to 250 m/s in 0.1 m/s steps (2,501 speeds).
+    """
+
+    speed_min: float = 0.0
+    speed_max: float = 250.0
+    speed_step: float = 0.1
+
+    def __post_init__(self) -> None:
+        lo = non_negative("speed_min", self.speed_min)
+        hi = finite("speed_max", self.speed_max)
+        step = positive("speed_step", self.speed_step)
+        if hi <= lo:
+            raise InputError(f"speed_max must exceed speed_min ({lo!r}), got {self.speed_max!r}: empty or reversed speed range")
+        count = (hi - lo) / step + 1
+        if count > MAX_GRID_POINTS:
+            raise InputError(
+                f"speed_step={self.speed_step!r} gives {count:.3g} speeds between {lo!r} and {hi!r} m/s, "
+                f"more than the {MAX_GRID_POINTS:,} a sweep may hold; use a larger speed_step"
+            )
+        if count < 2:
+            raise InputError(f"speed_step={self.speed_step!r} leaves fewer than two speeds in [{lo!r}, {hi!r}] m/s")
+
+    def speeds(self) -> np.ndarray:
+        """The grid [m/s]; the last point is ``speed_max`` itself."""
+        n = int(np.floor((self.speed_max - self.speed_min) / self.speed_step + 1e-9)) + 1
+        grid = self.speed_min + self.speed_step * np.arange(n)
+        if self.speed_max - grid[-1] > 1e-9 * max(1.0, self.speed_max):
+            grid = np.append(grid, self.speed_max)
+        return grid
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Tracked eigenvalues of a system over a speed grid.
+
+    Attributes
+    ----------
+    speeds : ndarray (N,)
+        Airspeeds U [m/s].
+    eigenvalues : ndarray (N, n_states) complex
+        Every eigenvalue, columns are tracked branches [1/s].
+    shapes : ndarray (N, n_dof, n_states) complex
+        Structural part of each branch's eigenvector (displacements), unit norm.
+    modes : ndarray (n_modes,) of int
+        Indices of the reported branches: those with positive frequency at the first speed,
+        ordered by that frequency.
+    mode_names : tuple of str
+        Label per reported branch, e.g. ``"mode 1 (plunge)"`` after its dominant coordinate at
+        the first speed.
+    dof_names : tuple of str
+        Structural coordinate names.
+    """
+
+    speeds: np.ndarray
+    eigenvalues: np.ndarray
+    shapes: np.ndarray
+    modes: np.ndarray
+    mode_names: tuple[str, ...]
+    dof_names: tuple[str, ...]
+
+    @property
+    def mode_eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of the reported branches, (N, n_modes) [1/s]."""
+        return self.eigenvalues[:, self.modes]
+
+    @property
+    def damping(self) -> np.ndarray:
+        """sigma = Re(lambda) [1/s] of the reported branches, (N, n_modes); positive = unstable."""
+        return self.mode_eigenvalues.real
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """omega = Im(lambda) [rad/s] of the reported branches, (N, n_modes)."""
+        return self.mode_eigenvalues.imag
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """f = omega / (2 pi) [Hz], (N, n_modes)."""
+        return self.frequency / (2.0 * np.pi)
+
+    @property
+    def damping_g(self) -> np.ndarray:
+        """NASTRAN-style damping g = 2 sigma / omega [-], (N, n_modes); NaN where omega = 0."""
+        omega = self.frequency
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(np.abs(omega) > 0.0, 2.0 * self.damping / np.abs(omega), np.nan)

@@ -1,0 +1,1 @@
+"""Numerical solvers of the core systems: eigenvalue continuation, exact stability boundaries."""
