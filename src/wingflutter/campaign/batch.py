@@ -40,7 +40,7 @@ flutter speed is reported as ``speed_min`` at the largest branch frequency there
 (:func:`unstable_at`, :func:`largest_frequency`).
 
 **Mechanism.** The p-method classifies with the closest approach of the two branch frequencies
-over the envelope (:mod:`wingflutter.flutter.classify`). Undamped: exact coalescence at a flutter
+from the start of the envelope up to the flutter speed (:mod:`wingflutter.flutter.classify`). Undamped: exact coalescence at a flutter
 crossing (hard). Otherwise, for the designs that flutter only, the separation ratio
 :math:`(\\omega_1-\\omega_2)^2/(\\omega_1+\\omega_2)^2` is read exactly from the roots of Ferrari's
 resolvent cubic (:func:`separation_ratio`, no eigenvalue solver); an exact frequency crossing is
@@ -377,7 +377,8 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
             flutter = np.flatnonzero(has_flutter)
             for start in range(0, flutter.size, MECHANISM_BLOCK):
                 idx = flutter[start:start + MECHANISM_BLOCK]
-                rel = closest_relative_separation(_take(c, idx), lo[idx], hi[idx])
+                # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
+                rel = closest_relative_separation(_take(c, idx), lo[idx], speed[idx])
                 mech[idx] = np.where(rel <= tol[idx], 2, 1)
     return {"flutter_speed": speed, "flutter_frequency": omega, "divergence_speed": divergence, "mechanism": mech,
             "status": status_codes(speed, divergence, hi), "unstable_from_zero": from_zero}

@@ -140,7 +140,8 @@ class KMethod:
         first = flutter[0] if flutter else None
         sweep = _on_grid(speeds, u, omega, g, vec, names, fd, ks)
         coal = coalescence_on(sweep, None if first is None else first.mode)
-        found = first is not None
+        mechanism, mechanism_inputs = classifier.mechanism(
+            sweep, None if first is None else first.speed, None if first is None else first.mode_name)
         notes = []
         if np.any(fd.damping):
             notes.append("the k method ignores the viscous structural damping matrix D; only the artificial damping g is modelled")
@@ -150,7 +151,7 @@ class KMethod:
             flutter_speed=None if first is None else first.speed,
             flutter_frequency=None if first is None else first.frequency,
             flutter_mode=None if first is None else first.mode_name,
-            mechanism=classifier.classify(found, None if coal is None else coal.relative_separation),
+            mechanism=mechanism,
             coalescence=coal,
             divergence_speed=divergence_from_static(fd),
             crossings=tuple(crossings),
@@ -161,6 +162,7 @@ class KMethod:
             sweep=sweep,
             model={**self.describe(), "coalescence_tolerance": classifier.coalescence_tolerance},
             notes=tuple(notes),
+            mechanism_inputs=mechanism_inputs,
         )
 
 

@@ -62,7 +62,7 @@ class PMethod:
         if system.undamped and first is not None and coal is not None:
             # Without damping the frequencies coalesce exactly where the damping departs from zero.
             coal = Coalescence(speed=first.speed, separation=0.0, relative_separation=0.0, modes=coal.modes)
-        mechanism = classifier.classify(speed is not None, None if coal is None else coal.relative_separation)
+        mechanism, mechanism_inputs = classifier.mechanism(sweep, speed, mode_name)
         divergence = divergence_speeds(system)
         return FlutterResult(
             flutter_speed=speed,
@@ -79,6 +79,7 @@ class PMethod:
             sweep=sweep,
             model={**aero.describe(), **self.describe(), "coalescence_tolerance": classifier.coalescence_tolerance},
             notes=tuple(notes),
+            mechanism_inputs=mechanism_inputs,
         )
 
 

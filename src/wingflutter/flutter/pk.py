@@ -360,7 +360,7 @@ class PK:
                 )
                 speed = frequency = mode_name = None
         coal = coalescence_on(sweep, None if first is None else first.mode, sweep.converged)
-        mechanism = classifier.classify(speed is not None, None if coal is None else coal.relative_separation)
+        mechanism, mechanism_inputs = classifier.mechanism(sweep, speed, mode_name)
         return FlutterResult(
             flutter_speed=speed,
             flutter_frequency=frequency,
@@ -381,6 +381,7 @@ class PK:
                 "unconverged_points": int(bad.sum()),
             },
             notes=tuple(notes),
+            mechanism_inputs=mechanism_inputs,
         )
 
 

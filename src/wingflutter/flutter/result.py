@@ -8,6 +8,7 @@ import json
 import math
 from dataclasses import dataclass, field
 
+from wingflutter.flutter.classify import MechanismInputs
 from wingflutter.flutter.detection import Coalescence, Crossing
 from wingflutter.core.sweep import Sweep
 
@@ -62,7 +63,8 @@ class FlutterResult:
     mechanism : str
         ``"hard"``, ``"soft"`` or ``"none"`` (see :mod:`wingflutter.flutter.classify`).
     coalescence : Coalescence or None
-        Closest approach of the branch frequencies.
+        Closest approach of the branch frequencies over the whole envelope (drawn in the V-g
+        figure; the mechanism uses ``mechanism_inputs``).
     divergence_speed : float or None
         Lowest static divergence speed U_D [m/s], exact, at any speed (None if none exists).
     crossings : tuple of Crossing
@@ -82,6 +84,9 @@ class FlutterResult:
         Options of the aerodynamic model, method and classifier.
     notes : tuple of str
         Plain-language remarks for the user (model limitations, paper choices).
+    mechanism_inputs : MechanismInputs or None
+        The participating modes, their closest relative separation up to U_F, its speed and the
+        tolerance that decided ``mechanism``.
     """
 
     flutter_speed: float | None
@@ -98,6 +103,7 @@ class FlutterResult:
     sweep: Sweep = field(repr=False)
     model: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    mechanism_inputs: MechanismInputs | None = None
 
     @property
     def flutter_frequency_hz(self) -> float | None:
@@ -143,6 +149,7 @@ class FlutterResult:
             "paper_reduced_velocity": _none_if_nan(self.paper_reduced_velocity),
             "frequency_ratio": _none_if_nan(self.frequency_ratio),
             "mechanism": self.mechanism,
+            "mechanism_inputs": None if self.mechanism_inputs is None else self.mechanism_inputs.to_dict(),
             "coalescence_speed": None if coal is None else coal.speed,
             "coalescence_separation_hz": None if coal is None else coal.separation / (2.0 * math.pi),
             "coalescence_relative_separation": None if coal is None else _none_if_nan(coal.relative_separation),
