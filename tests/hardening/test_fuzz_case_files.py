@@ -5,8 +5,8 @@ of a valid case (wrong types, extreme numbers, unknown and missing keys, unicode
 corrupted TOML text, random bytes, and a few hand-made huge or deeply nested files. Every input
 goes through :func:`wingflutter.io.case.load_case`; those that load and have a small speed grid
 are analysed as well; a share of them also goes through ``wingflutter solve`` with click's
-``CliRunner``, and a few through a real subprocess. The number of inputs tried is printed by
-the last test of the module.
+``CliRunner``, and a few through a real subprocess. Each loader fuzzer checks that it tried all
+its examples; the number of inputs tried is printed at the end of the run.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from fuzz_counts import register, tries_every_example
 from hardening_support import DEEP
 from validation_registry import validation
 from wingflutter import InputError
@@ -33,7 +34,7 @@ from wingflutter.core.validate import numerical_range
 from wingflutter.cli.main import cli
 from wingflutter.io.case import MAX_CASE_BYTES, load_case
 
-COUNTS: Counter = Counter()
+COUNTS: Counter = register("case-file fuzzing")
 
 FUZZ = settings(
     max_examples=int(150 * DEEP),
@@ -257,6 +258,7 @@ def write_case(tmp_path: Path, content, name: str = "case.toml") -> Path:
 
 @validation(kind="fuzz", source="issue 7 item 3: only a valid result or an InputError with a one-line message",
             tolerance="exact outcome check; 150 derandomised examples")
+@tries_every_example(COUNTS, "loader")
 @FUZZ
 @given(data=mutated_case())
 def test_mutated_cases_load_or_refuse(tmp_path, data):
@@ -266,6 +268,7 @@ def test_mutated_cases_load_or_refuse(tmp_path, data):
 
 @validation(kind="fuzz", source="issue 7 item 3; issue 2 item 8 (bad input gives exit 2 and one line)",
             tolerance="exact outcome check; 150 derandomised examples")
+@tries_every_example(COUNTS, "loader")
 @FUZZ
 @given(data=plausible_case())
 def test_extreme_numbers_analyse_or_refuse(tmp_path, data):
@@ -274,6 +277,7 @@ def test_extreme_numbers_analyse_or_refuse(tmp_path, data):
 
 
 @validation(kind="fuzz", source="issue 7 item 3: malformed TOML and non-UTF-8 bytes", tolerance="exact outcome check")
+@tries_every_example(COUNTS, "loader")
 @FUZZ
 @given(content=st.one_of(corrupted_text, st.text(max_size=200), st.binary(max_size=200)))
 def test_malformed_text_and_bytes_refused(tmp_path, content):
@@ -382,12 +386,3 @@ def test_real_subprocess_runs(tmp_path):
         assert done.returncode == 2, (name, done.stderr)
         assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr, done.stderr
         assert done.stdout == ""
-
-
-def test_zz_report_inputs_tried(capsys):
-    """Print how many inputs the fuzzers tried (the issue asks for the count)."""
-    total = COUNTS["loader"] + COUNTS["cli"] + COUNTS["subprocess"]
-    with capsys.disabled():
-        print(f"\ncase-file fuzzing: {total} inputs tried: " + ", ".join(f"{k} {v}" for k, v in sorted(COUNTS.items())))
-    if COUNTS["loader"]:
-        assert COUNTS["loader"] >= 450

@@ -12,7 +12,8 @@ extreme numbers, unicode, empty tables and arrays, spanwise tables that are not 
 of the wrong length, zero or negative chords, a tip chord above the root chord ...), generated
 by hypothesis with the shared derandomised settings (``WINGFLUTTER_FUZZ_SCALE`` scales them).
 Analyses are kept cheap (2 + 2 modes, coarse speed grids, sweeps of a few designs computed in
-this process); the number of inputs tried is printed by the last test.
+this process). Each loader fuzzer checks that it tried all its examples; the number of inputs
+tried is printed at the end of the run.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.linalg import LinAlgWarning
 
+from fuzz_counts import register, tries_every_example
 from hardening_support import DEEP, strict_json
 from test_fuzz_case_files import FUZZ, VALID, assert_input_error, extreme_floats, to_toml, value, write_case
 from validation_registry import validation
@@ -44,7 +46,7 @@ from wingflutter.io.planform_case import PLANFORM_SECTION_KEYS
 from wingflutter.io.wing_case import PLANFORM_KEYS, WING_AERO_KEYS, WING_KEYS
 from wingflutter.structure.wing_model import Wing
 
-COUNTS: Counter = Counter()
+COUNTS: Counter = register("wing, planform and sweep fuzzing")
 
 
 def scaled(examples: int) -> settings:
@@ -673,6 +675,7 @@ def check_sweep_cli(path: Path, out: Path, *extra: str) -> str:
 
 @validation(kind="fuzz", source="issue 7 (revisit): [wing] case files load or refuse with one line",
             tolerance="exact outcome check; 200 derandomised examples")
+@tries_every_example(COUNTS, "wing loader")
 @scaled(200)
 @given(data=wing_case())
 def test_wing_cases_load_or_refuse(tmp_path, data):
@@ -696,6 +699,7 @@ def wing_numbers(draw):
 
 @validation(kind="fuzz", source="issue 7 (revisit): numbers of any magnitude in a [wing] case",
             tolerance="finite result or one-line error; 150 derandomised examples")
+@tries_every_example(COUNTS, "wing loader")
 @scaled(150)
 @given(data=wing_numbers())
 def test_wing_extreme_numbers_analyse_or_refuse(tmp_path, data):
@@ -705,6 +709,7 @@ def test_wing_extreme_numbers_analyse_or_refuse(tmp_path, data):
 
 @validation(kind="fuzz", source="issue 7 (revisit): [planform_section] case files load or refuse with one line",
             tolerance="exact outcome check; 200 derandomised examples")
+@tries_every_example(COUNTS, "planform loader")
 @scaled(200)
 @given(data=planform_case())
 def test_planform_cases_load_or_refuse(tmp_path, data):
@@ -714,6 +719,7 @@ def test_planform_cases_load_or_refuse(tmp_path, data):
 
 @validation(kind="fuzz", source="issue 7 (revisit): SWEEP.toml files load and run, or refuse with one line",
             tolerance="exact outcome check, results table complete; 200 derandomised examples")
+@tries_every_example(COUNTS, "sweep loader")
 @scaled(200)
 @given(data=sweep_file())
 def test_sweep_files_load_run_or_refuse(tmp_path_factory, data):
@@ -1102,12 +1108,3 @@ def test_degenerate_magnitudes_give_no_warning(tmp_path, name):
         assert result.stderr == "", result.stderr
     else:
         check_one_line_error(result)
-
-
-def test_zz_report_inputs_tried(capsys):
-    """Print how many inputs the fuzzers tried (the issue asks for the count)."""
-    total = sum(v for k, v in COUNTS.items() if ":" not in k)
-    with capsys.disabled():
-        print(f"\nwing, planform and sweep fuzzing: {total} inputs tried: " + ", ".join(f"{k} {v}" for k, v in sorted(COUNTS.items())))
-    if COUNTS["wing loader"]:
-        assert COUNTS["wing loader"] >= 350

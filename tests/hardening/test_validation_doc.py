@@ -11,7 +11,7 @@ from validation_registry import KINDS
 
 ROOT = Path(__file__).resolve().parents[2]
 # Tests that check the suite itself rather than the software.
-SELF_CHECKS = {"test_zz_report_inputs_tried", "test_steady_is_a_model_name", "test_committed_doc_matches_the_suite",
+SELF_CHECKS = {"test_steady_is_a_model_name", "test_committed_doc_matches_the_suite",
                "test_every_hardening_test_is_documented", "test_metadata_is_well_formed"}
 
 
