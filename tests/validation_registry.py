@@ -14,7 +14,7 @@ do not are listed with their docstring and the module docstring as the source.
 
 from __future__ import annotations
 
-KINDS = ("validation", "property", "edge case", "fuzz", "reproducibility")
+KINDS = ("validation", "regression", "property", "edge case", "fuzz", "reproducibility")
 
 REGISTRY: dict[str, dict] = {}
 

@@ -47,9 +47,13 @@ def check_common(result, section, aero, density=1.0, tracking_tol=1e-6):
     assert tracking_mismatch(system, coarse) <= tracking_tol
     if result.flutter_speed is not None and not result.unstable_from_zero and speeds[0] == 0.0:
         assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-8)
-    divergence = divergence_speeds(system)
-    if divergence.size:
-        assert result.divergence_speed == pytest.approx(divergence[0], rel=1e-12)
+    # Closed form U_D^2 = k_alpha / (C_La rho b^2 (1/2 + a)) of det(K + U^2 K_a) = 0; none for a <= -1/2.
+    arm = 0.5 + section.elastic_axis
+    if arm > 0.0:
+        closed = math.sqrt(section.pitch_stiffness / (2.0 * math.pi * density * section.semichord**2 * arm))
+        assert result.divergence_speed == pytest.approx(closed, rel=1e-10)
+    else:
+        assert result.divergence_speed is None
     return summary
 
 
@@ -87,7 +91,7 @@ def test_near_coalescence_either_side_of_the_flutter_point():
     assert 0.0 < below.coalescence.relative_separation < 0.05
     above = solve(section, aero, hi=u_f * (1 + 1e-6), step=0.001)
     assert above.flutter_speed == pytest.approx(u_f, rel=1e-8)
-    assert above.mechanism == "hard" and above.coalescence.relative_separation == 0.0
+    assert above.mechanism == "hard" and above.mechanism_inputs.closest_separation < 1e-12
     check_common(above, section, aero)
 
 

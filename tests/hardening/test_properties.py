@@ -160,8 +160,8 @@ def test_exact_boundary_and_refined_sweep_agree(params, model):
         assert any(c.kind == p.kind and c.speed == pytest.approx(p.speed, rel=1e-6) for c in crossings), (p, result.crossings)
     if result.flutter_speed is not None and not result.unstable_from_zero and result.flutter_speed < hi:
         assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-6)
-    divergence = divergence_speeds(system)
-    assert (result.divergence_speed is None) == (divergence.size == 0)
+    # det(K + U^2 K_a) = k_h (k_alpha - C_La rho b^2 (1/2 + a) U^2): a divergence exists iff a > -1/2.
+    assert (result.divergence_speed is None) == (params["elastic_axis"] <= -0.5)
 
 
 @validation(kind="property", source="steady aero, x_alpha = 0, a = -1/2: lift acts at the elastic axis, M diagonal, K + U^2 K_a triangular",

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -288,19 +289,36 @@ def test_pk_mode_pick_is_independent_of_the_unit_of_length():
     assert reduced[1] == pytest.approx(reduced[0], rel=1e-9) and reduced[2] == pytest.approx(reduced[0], rel=1e-9)
 
 
+HOPF_PAST_DIVERGENCE = dict(mass_ratio=13.0, frequency_ratio=0.125, elastic_axis=-0.40625, cg_offset=-0.03125,
+                            radius_of_gyration_squared=0.0244140625)
+
+
+def _hopf_past_divergence(density):
+    section = TypicalSection.from_nondimensional(**HOPF_PAST_DIVERGENCE, semichord=1.0, pitch_frequency=1.0, density=density)
+    top = 4.0 * math.sqrt(13.0)
+    aero = QuasiSteady(apparent_mass=True)
+    result = analyze(section, aero=aero, flow=Flow(density=density, grid=SpeedGrid(speed_max=top, speed_step=top / 400)))
+    return result, aero.system(section, density)
+
+
 @validation(kind="edge case", source="regression (deep randomised run): past divergence a conjugate pair carried by two unreported "
             "branches (real roots of different modes paired up again) had its Hopf crossing skipped by both, at rho = 0.4 "
-            "but not at rho = 1 (same mu)", tolerance="one flutter crossing at the same U / (b omega_alpha) to 1e-9 at both densities")
-@pytest.mark.parametrize("density", [1.0, 0.4])
-def test_hopf_crossing_of_a_pair_on_unreported_branches_is_kept(density):
-    """Quasi-steady + apparent mass, mu = 13, sigma = 0.125, a = -0.406, x_alpha = -0.031, r^2 = 0.0244."""
-    section = TypicalSection.from_nondimensional(mass_ratio=13.0, frequency_ratio=0.125, elastic_axis=-0.40625, cg_offset=-0.03125,
-                                                 radius_of_gyration_squared=0.0244140625, semichord=1.0, pitch_frequency=1.0,
-                                                 density=density)
-    top = 4.0 * math.sqrt(13.0)
-    result = analyze(section, aero=QuasiSteady(apparent_mass=True),
-                     flow=Flow(density=density, grid=SpeedGrid(speed_max=top, speed_step=top / 400)))
-    flutter = [c for c in result.crossings if c.kind == "flutter"]
-    assert len(flutter) == 1 and flutter[0].direction == 1
-    assert flutter[0].speed == pytest.approx(6.8166216911567545, rel=1e-9)
-    assert result.divergence_speed == pytest.approx(1.301041249666333, rel=1e-9)
+            "but not at rho = 1 (same mu)", tolerance="one flutter crossing, an eigenvalue pair on the imaginary axis (1e-9 of "
+            "|lambda|), at the same U / (b omega_alpha) to 1e-9 at both densities; U_D closed form to 1e-12")
+def test_hopf_crossing_of_a_pair_on_unreported_branches_is_kept():
+    """Quasi-steady + apparent mass, mu = 13, sigma = 0.125, a = -0.406, x_alpha = -0.031, r^2 = 0.0244, at rho = 1 and 0.4."""
+    p = HOPF_PAST_DIVERGENCE
+    divergence = math.sqrt(p["mass_ratio"] * p["radius_of_gyration_squared"] / (2.0 * (0.5 + p["elastic_axis"])))
+    speeds = []
+    for density in (1.0, 0.4):
+        result, system = _hopf_past_divergence(density)
+        flutter = [c for c in result.crossings if c.kind == "flutter"]
+        assert len(flutter) == 1 and flutter[0].direction == 1
+        assert flutter[0].speed > result.divergence_speed
+        # At the crossing the system itself has the pair +-i omega_F on the imaginary axis.
+        lam = np.linalg.eigvals(system.matrix(flutter[0].speed))
+        nearest = lam[np.argmin(np.abs(lam - 1j * flutter[0].frequency))]
+        assert abs(nearest - 1j * flutter[0].frequency) <= 1e-9 * np.max(np.abs(lam))
+        assert result.divergence_speed == pytest.approx(divergence, rel=1e-12)
+        speeds.append(flutter[0].speed)
+    assert speeds[1] == pytest.approx(speeds[0], rel=1e-9)

@@ -3,9 +3,11 @@
 Source: Goland, M., "The Flutter of a Uniform Cantilever Wing", J. Appl. Mech. 12 (1945)
 A197-A208, and Goland & Luke (1948); data and results in ../shared/reference/benchmarks.md
 section 2 (sea level, rho = 1.225 kg/m^3). The reference values are secondary-source (label S)
-quotes to 3-4 digits, hence 1 % on the flutter speed and the in-vacuo frequencies; the flutter
-frequency carries about 1 % uncertainty of its own (modern converged solutions give 69.3 to
-70.1 rad/s), hence 1.5 %.
+quotes to 3-4 digits of the same strip theory. Copies of the case quote GJ from 0.987e6 to
+0.99e6 N m^2 (0.3 %, about 0.15 % in a torsion frequency and in U_F); with the quotes' rounding
+that bounds what the reference can say to about 0.2 %, hence 0.5 % on the flutter speed and
+0.25 % on the in-vacuo frequencies. The flutter frequency carries about 1 % uncertainty of its
+own (modern converged solutions give 69.3 to 70.1 rad/s), hence 1.5 %.
 """
 
 import pytest
@@ -35,9 +37,9 @@ def goland_3x3():
 
 
 @validation(kind="validation", source="Goland 1945; Goland & Luke 1948 (benchmarks.md sec. 2): U_F = 137.2 m/s",
-            tolerance="1 % (S value quoted to 4 digits)")
+            tolerance="0.5 % (S value quoted to 4 digits; GJ copies spread 0.15 % in U_F)")
 def test_goland_strip_theory_flutter_speed(goland_3x3):
-    assert goland_3x3.result.flutter_speed == pytest.approx(137.2, rel=0.01)
+    assert goland_3x3.result.flutter_speed == pytest.approx(137.2, rel=0.005)
 
 
 @validation(kind="validation", source="Goland 1945 (benchmarks.md sec. 2): omega_F = 70.7 rad/s",
@@ -47,22 +49,23 @@ def test_goland_strip_theory_flutter_frequency(goland_3x3):
 
 
 @validation(kind="validation", source="Goland 1945 (benchmarks.md sec. 2): coupled in-vacuo 7.66 Hz and 15.24 Hz",
-            tolerance="1 % (S values quoted to 3-4 digits)")
+            tolerance="0.25 % (S values quoted to 3-4 digits; GJ copies spread 0.15 % in a torsion frequency)")
 def test_goland_strip_theory_in_vacuo_frequencies(goland_3x3):
     f = goland_3x3.in_vacuo.frequency_hz
-    assert f[0] == pytest.approx(7.66, rel=0.01)
-    assert f[1] == pytest.approx(15.24, rel=0.01)
-    assert goland_3x3.result.model["in_vacuo_frequencies_hz"][:2] == pytest.approx(list(f[:2]))
+    assert f[0] == pytest.approx(7.66, rel=0.0025)
+    assert f[1] == pytest.approx(15.24, rel=0.0025)
 
 
 @validation(kind="property", source="issue 5: Rayleigh-Ritz convergence of the Goland flutter speed",
-            tolerance="< 0.5 % change from 3+3 to 5+5 modes")
+            tolerance="< 1e-4 change from 3+3 to 5+5 modes: truncation well below the 0.5 % validation band")
 def test_goland_strip_theory_converges_with_modes(goland_3x3):
     fine = analyze_wing(goland(5), aero=StripTheodorsen(), method=PK(), flow=FLOW, classifier=Classifier())
     u3, u5 = goland_3x3.result.flutter_speed, fine.result.flutter_speed
-    assert abs(u5 - u3) / u5 < 0.005
+    assert abs(u5 - u3) / u5 < 1e-4
 
 
+@validation(kind="property", source="p-k flutter point: the harmonic flutter matrix is singular there; a cantilever root does not move",
+            tolerance="residual < 1e-8; root deflections below 1e-12")
 def test_goland_strip_theory_flutter_mode_shape(goland_3x3):
     """At the flutter point the harmonic flutter matrix is singular and the mode is torsion-led."""
     shape = goland_3x3.mode_shape
@@ -72,7 +75,10 @@ def test_goland_strip_theory_flutter_mode_shape(goland_3x3):
     assert shape.twist_deg.max() > 0.0
 
 
+@validation(kind="property", source="definitions: b = c / 2 and c of a rectangular wing; the Goland wing flutters before it diverges (Goland 1945)",
+            tolerance="exact inputs to round-off; U_D > U_F")
 def test_goland_strip_theory_references(goland_3x3):
+    """The reduced outputs use b = c / 2 and the chord; divergence lies above the flutter speed."""
     ref = goland_3x3.result.reference
     assert ref.semichord == pytest.approx(0.9144)
     assert ref.chord == pytest.approx(1.8288)
