@@ -5,6 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
+from tests.validation_registry import validation
 from wingflutter.core.validate import InputError
 from wingflutter.aero.peters import peters_circulation, peters_matrices
 from wingflutter.aero.theodorsen_function import theodorsen
@@ -68,6 +69,8 @@ def test_both_solution_branches_agree():
         assert abs(above - below) < tolerance
 
 
+@validation(kind="regression", source="wingflutter's measured max |C_N(k) - C(k)| over 0.02 <= k <= 2: 0.0158 at N = 6 (module notes)",
+            tolerance="monotone per parity; N = 6 within 2e-4 of the recorded 0.0158, bounds 0.017, 0.010, 0.009 at N = 6, 8, 10")
 def test_converges_to_theodorsen():
     errors = {n: max_error(n) for n in range(1, 11)}
     # Measured maxima (module notes): 0.196, 0.144, 0.073, 0.035, 0.037, 0.016, 0.020,

@@ -244,9 +244,9 @@ def test_peters_uniform_wing_has_one_inflow_group_and_matches_peters_c(states):
     assert np.allclose(q_peters, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
 
 
-@validation(kind="validation", source="Goland wing, Theodorsen strip theory (136.95 m/s here, 137.2 m/s published, "
-            "../shared/reference/benchmarks.md section 2); Peters' C_8(k) is within about 1e-3 of C(k) near k = 0.5",
-            tolerance="0.5 % against the Theodorsen strip result")
+@validation(kind="property", source="independent aerodynamic model: Peters' C_8(k) is within about 1e-3 of Theodorsen's C(k) "
+            "near the Goland flutter reduced frequency (k about 0.5), so the two strip models flutter together",
+            tolerance="0.2 % against the Theodorsen strip result (a 1e-3 error in C(k) of magnitude 0.6)")
 def test_goland_peters_strip_flutter_speed_matches_theodorsen_strip():
     from wingflutter.flutter.classify import Classifier
     from wingflutter.flutter.analysis import Flow
@@ -257,8 +257,8 @@ def test_goland_peters_strip_flutter_speed_matches_theodorsen_strip():
     flow = Flow(density=RHO, grid=SpeedGrid(speed_min=100.0, speed_max=180.0, speed_step=2.0))
     peters = PK().analyze(wing, StripPeters(states=8), flow, Classifier())
     theodorsen_result = PK().analyze(wing, StripTheodorsen(), flow, Classifier())
-    assert peters.flutter_speed == pytest.approx(theodorsen_result.flutter_speed, rel=5e-3)
-    assert peters.flutter_frequency == pytest.approx(theodorsen_result.flutter_frequency, rel=5e-3)
+    assert peters.flutter_speed == pytest.approx(theodorsen_result.flutter_speed, rel=2e-3)
+    assert peters.flutter_frequency == pytest.approx(theodorsen_result.flutter_frequency, rel=2e-3)
 
 
 def test_semichord_groups_bin_a_tapered_wing():

@@ -14,7 +14,7 @@ from wingflutter.core.validate import InputError
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.quasi_steady import QuasiSteady, apparent_mass_matrices
 from wingflutter.aero.theodorsen import Theodorsen, section_aero_matrix
-from wingflutter.aero.theodorsen_function import JONES, theodorsen
+from wingflutter.aero.theodorsen_function import theodorsen
 from wingflutter.numerics.boundary import exact_boundary
 
 RHO = 1.225
@@ -115,8 +115,10 @@ def test_state_space_reproduces_its_circulation_function(section, aero):
 
 
 def test_jones_frequency_domain_uses_the_jones_function():
+    """R. T. Jones' C(k) = 1 - 0.165 / (1 - 0.0455 i / k) - 0.335 / (1 - 0.3 i / k) (NACA TR 681; benchmarks.md)."""
     k = np.array([0.05, 0.4, 3.0])
-    assert np.allclose(Jones().circulation(k), JONES.circulation(k))
+    published = 1.0 - 0.165 / (1.0 - 0.0455j / k) - 0.335 / (1.0 - 0.3j / k)
+    assert Jones().circulation(k) == pytest.approx(published, rel=1e-14)
 
 
 def test_describe_names_model_and_options():

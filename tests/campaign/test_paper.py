@@ -39,7 +39,8 @@ def test_rigid_rows_are_inputs_missing_not_fitted(rows):
 def test_goland_row_reproduced(rows):
     goland = rows[0]
     assert goland.status == STATUS_REPRODUCED
-    assert goland.paper_result.flutter_speed == pytest.approx(107.0, rel=0.01)
+    # Table 2: 107 m/s, to half a unit of its last digit plus the paper's 0.1 m/s grid step.
+    assert goland.paper_result.flutter_speed == pytest.approx(107.0, rel=0.006)
 
 
 def test_derived_variants_come_from_the_stated_changes():

@@ -38,11 +38,12 @@ def test_compare_writes_table_csv_and_plot(tmp_path):
         ("peters (6 states)", "p"), ("theodorsen", "pk"), ("theodorsen", "k"),
     ]
     by = {(r["model"], r["method"]): r for r in rows}
-    # Peters 6 states: U_F = 2.165 b omega_alpha (benchmarks.md sec. 1) = 108.3 m/s here
-    assert float(by[("peters (6 states)", "p")]["flutter_speed_m_s"]) == pytest.approx(108.25, rel=0.005)
+    # Peters 6 states: U_F = 2.165 b omega_alpha (benchmarks.md sec. 1), one unit in its last digit; b omega_alpha = 50 m/s.
+    assert float(by[("peters (6 states)", "p")]["flutter_speed_m_s"]) == pytest.approx(2.165 * 50.0, abs=1e-3 * 50.0)
+    # p-k and k solve the same equation at g = 0; the table prints 8 digits.
     pk, k = float(by[("theodorsen", "pk")]["flutter_speed_m_s"]), float(by[("theodorsen", "k")]["flutter_speed_m_s"])
-    assert pk == pytest.approx(k, rel=1e-4)
-    assert all(float(r["divergence_speed_m_s"]) == pytest.approx(141.42136, rel=1e-6) for r in rows)
+    assert pk == pytest.approx(k, rel=1e-7)
+    assert all(float(r["divergence_speed_m_s"]) == pytest.approx(8.0**0.5 * 50.0, rel=1e-7) for r in rows)
     assert by[("quasi-steady", "p")]["remarks"] == "unstable from U -> 0+"
     assert (out / "compare_vg.png").stat().st_size > 10_000
     md = (out / "compare.md").read_text()

@@ -28,7 +28,9 @@ def test_solve_json_has_the_required_keys(tmp_path):
                 "coalescence_speed", "divergence_speed", "paper_reduced_velocity", "wingflutter_version", "input_sha256"):
         assert key in data
     assert data["mechanism"] in ("hard", "soft", "none")
-    assert data["flutter_speed"] == pytest.approx(0.9376493120753715 * 50.0, rel=1e-8)
+    # The refined sweep crossing against the Routh-Hurwitz root of the same case.
+    assert data["flutter_speed"] == pytest.approx(data["exact_flutter_speed"], rel=1e-8)
+    assert data["mechanism_inputs"]["tolerance"] == 0.1
     assert data["divergence_speed"] == pytest.approx(8**0.5 * 50.0, rel=1e-9)
 
 

@@ -28,9 +28,10 @@ def test_goland_example_solves_with_the_section_json_keys(tmp_path):
     data = json.loads(result.output)
     for key in ("flutter_speed", "flutter_frequency_hz", "mechanism", "divergence_speed", "reference", "model"):
         assert key in data
-    assert data["flutter_speed"] == pytest.approx(137.2, rel=0.01)
+    # Goland 1945 (benchmarks.md sec. 2), the bands of tests/validation/test_goland_strip_theory.py.
+    assert data["flutter_speed"] == pytest.approx(137.2, rel=0.005)
     assert data["model"]["model"] == "strip theodorsen"
-    assert data["model"]["in_vacuo_frequencies_hz"][0] == pytest.approx(7.66, rel=0.01)
+    assert data["model"]["in_vacuo_frequencies_hz"][0] == pytest.approx(7.66, rel=0.0025)
 
 
 def test_goland_example_writes_outputs(tmp_path):

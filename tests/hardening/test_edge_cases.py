@@ -21,7 +21,35 @@ from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, TypicalSection, an
 from wingflutter.numerics.boundary import divergence_speeds, first_flutter_speed_2dof, hurwitz_flutter_speeds
 
 HP = dict(mass_ratio=20.0, frequency_ratio=0.4, radius_of_gyration_squared=0.24, elastic_axis=-0.2, cg_offset=0.1)
-STEADY_HP_FLUTTER = 1.8425168723825  # U_F / (b omega_alpha), the exact Routh-Hurwitz root (tests/validation)
+
+
+def steady_flutter_closed_form(p: dict) -> float:
+    """U_F / (b omega_alpha) of a steady-aerodynamics section, from its equations written out here.
+
+    With b = omega_alpha = 1, m = pi mu (rho = 1), M = m [[1, x_a], [x_a, r^2]],
+    K = m diag(sigma^2, r^2) and the steady lift 2 pi U^2 alpha acting at the quarter chord,
+    K(W) = K + W [[0, 2 pi], [0, -2 pi (1/2 + a)]] with W = U^2. Then
+    det(M z + K(W)) = a4 z^2 + a2(W) z + a0(W) (z = s^2), and the two frequencies coalesce where the
+    discriminant a2^2 - 4 a4 a0, a quadratic in W, vanishes: flutter at its lowest positive root.
+    """
+    m = math.pi * p["mass_ratio"]
+    x, r2, sigma, a = p["cg_offset"], p["radius_of_gyration_squared"], p["frequency_ratio"], p["elastic_axis"]
+    mass = m * np.array([[1.0, x], [x, r2]])
+    k0, k2 = m * np.diag([sigma**2, r2]), np.array([[0.0, 2.0 * math.pi], [0.0, -2.0 * math.pi * (0.5 + a)]])
+
+    def a2(k):
+        return mass[0, 0] * k[1, 1] + mass[1, 1] * k[0, 0] - mass[0, 1] * k[1, 0] - mass[1, 0] * k[0, 1]
+
+    # a2 and a0 are polynomials in W of degree 1 and 2 (k2 has det 0, so a0 is linear too).
+    a4 = np.linalg.det(mass)
+    a2_0, a2_1 = a2(k0), a2(k2)
+    a0_0, a0_1 = np.linalg.det(k0), np.linalg.det(k0 + k2) - np.linalg.det(k0)
+    roots = np.roots([a2_1**2, 2.0 * a2_0 * a2_1 - 4.0 * a4 * a0_1, a2_0**2 - 4.0 * a4 * a0_0])
+    return math.sqrt(min(w.real for w in roots if abs(w.imag) < 1e-12 * abs(w) and w.real > 0.0))
+
+
+STEADY_HP_FLUTTER = steady_flutter_closed_form(HP)
+"""U_F / (b omega_alpha) of the steady Hodges & Pierce section (1.84252), in closed form."""
 
 
 def hp(**changes) -> TypicalSection:
