@@ -36,10 +36,11 @@ def test_goland_coupled_in_vacuo_frequencies():
 
     Source: Goland, "The Flutter of a Uniform Cantilever Wing", J. Appl. Mech. 12 (1945)
     A197-A208, as quoted (label S, 3-4 digits) in /work/shared/reference/benchmarks.md
-    section 2; hence the 1 % tolerance.
+    section 2; the quotes' rounding and the spread of GJ between copies (0.987e6 to 0.99e6 N m^2,
+    0.15 % in a torsion frequency) give the 0.25 % tolerance.
     """
     modes = in_vacuo_modes(modal_matrices(WingStructure(**GOLAND), 5, 5))
-    np.testing.assert_allclose(modes.frequency_hz[:2], [7.66, 15.24], rtol=0.01)
+    np.testing.assert_allclose(modes.frequency_hz[:2], [7.66, 15.24], rtol=0.0025)
     assert modes.dominant_dof(0) == "bending 1"
     assert modes.dominant_dof(1) == "torsion 1"
 
@@ -165,7 +166,11 @@ def _tapered_beam_reference(n_mode: int) -> float:
 
 
 def test_tapered_beam_matches_boundary_value_solution():
-    """Linearly tapered EI and m against an independent solve_bvp eigen-solution (0.5 %)."""
+    """Linearly tapered EI and m against an independent solve_bvp eigen-solution (1e-4).
+
+    The tolerance covers the truncation of 6 Rayleigh-Ritz modes (an upper bound, converged to
+    about 1e-5 in the second mode) and solve_bvp's 1e-7 residual tolerance.
+    """
     L, m0, ei0 = 6.0, 30.0, 8.0e6
     wing = WingStructure(
         semi_span=L,
@@ -178,7 +183,7 @@ def test_tapered_beam_matches_boundary_value_solution():
     bending = [r for r in range(modes.omega.size) if modes.dominant_dof(r).startswith("bending")]
     scale = math.sqrt(ei0 / (m0 * L**4))
     reference = [math.sqrt(_tapered_beam_reference(n)) * scale for n in (1, 2)]
-    np.testing.assert_allclose(modes.omega[bending[:2]], reference, rtol=5e-3)
+    np.testing.assert_allclose(modes.omega[bending[:2]], reference, rtol=1e-4)
     # The uniform-beam first frequency differs by far more than the tolerance.
     assert abs(bending_roots(1)[0] ** 2 * scale / reference[0] - 1.0) > 0.1
 
