@@ -45,6 +45,8 @@ def test_compare_writes_table_csv_and_plot(tmp_path):
     assert pk == pytest.approx(k, rel=1e-7)
     assert all(float(r["divergence_speed_m_s"]) == pytest.approx(8.0**0.5 * 50.0, rel=1e-7) for r in rows)
     assert by[("quasi-steady", "p")]["remarks"] == "unstable from U -> 0+"
+    # One mechanism rule for every model: only the undamped steady model coalesces exactly.
+    assert {pair: r["mechanism"] for pair, r in by.items() if r["mechanism"] != "soft"} == {("steady", "p"): "hard"}
     assert (out / "compare_vg.png").stat().st_size > 10_000
     md = (out / "compare.md").read_text()
     assert "| theodorsen | k |" in md and "flutter speed [m/s]" in md
@@ -154,8 +156,9 @@ def test_compare_on_a_wing_case_runs_the_strip_models(tmp_path):
     speed = {key: float(r["flutter_speed_m_s"]) for key, r in rows.items() if r["flutter_speed_m_s"]}
     theodorsen = speed[("strip theodorsen", "pk")]
     assert 130.0 < theodorsen < 145.0
-    assert speed[("strip theodorsen", "k")] == pytest.approx(theodorsen, rel=1e-4)
+    assert speed[("strip theodorsen", "k")] == pytest.approx(theodorsen, rel=1e-7)
     assert speed[("strip jones", "pk")] == pytest.approx(theodorsen, rel=0.01)
     assert speed[("strip peters (6 states)", "pk")] == pytest.approx(theodorsen, rel=0.01)
     assert rows[("strip quasi-steady", "p")]["remarks"] == "unstable at speed_min"
+    assert {pair: r["mechanism"] for pair, r in rows.items() if r["mechanism"] != "soft"} == {("strip steady", "p"): "hard"}
     assert (out / "compare_vg.png").stat().st_size > 10_000
