@@ -40,8 +40,9 @@ flutter speed is reported as ``speed_min`` at the largest branch frequency there
 (:func:`unstable_at`, :func:`largest_frequency`).
 
 **Mechanism.** The p-method classifies with the closest approach of the two branch frequencies
-from the start of the envelope up to the flutter speed (:mod:`wingflutter.flutter.classify`). Undamped: exact coalescence at a flutter
-crossing (hard). Otherwise, for the designs that flutter only, the separation ratio
+from the start of the envelope up to the flutter speed (:mod:`wingflutter.flutter.classify`), and
+so does this solver, on [speed_min, U_F]. Undamped: exact coalescence at a flutter crossing
+(hard). Otherwise, for the designs that flutter only, the separation ratio
 :math:`(\\omega_1-\\omega_2)^2/(\\omega_1+\\omega_2)^2` is read exactly from the roots of Ferrari's
 resolvent cubic (:func:`separation_ratio`, no eigenvalue solver); an exact frequency crossing is
 found in closed form (:func:`frequency_crossing`), and the smooth minimum on a coarse then a fine
