@@ -92,8 +92,53 @@ class PolynomialSystem:
         return self.a0 + u * self.a1 + u * u * self.a2
 
 
+def first_order_matrix(coordinate_rows, rate_rows, *, kinematic: bool = True, lag_states: int = 0) -> np.ndarray:
+    """The state matrix ``[[0, I], [P, R]]`` of ``qdd = P q + R qdot``, broadcasting over leading axes.
+
+    Parameters
+    ----------
+    coordinate_rows, rate_rows : ndarray (..., n, n)
+        P and R (``-M^-1 K`` and ``-M^-1 C`` of a second-order system).
+    kinematic : bool
+        Put the identity ``qdot = qdot`` in the top right block (False for the coefficient
+        matrices of U and U^2, which have none).
+    lag_states : int
+        Zero rows and columns appended for aerodynamic lag states, filled by the caller.
+
+    Returns
+    -------
+    ndarray (..., 2n + lag_states, 2n + lag_states)
+    """
+    coordinate_rows, rate_rows = np.broadcast_arrays(coordinate_rows, rate_rows)
+    n = coordinate_rows.shape[-1]
+    size = 2 * n + lag_states
+    out = np.zeros(coordinate_rows.shape[:-2] + (size, size), dtype=np.result_type(coordinate_rows, float))
+    if kinematic:
+        out[..., :n, n:2 * n] = np.eye(n)
+    out[..., n:2 * n, :n] = coordinate_rows
+    out[..., n:2 * n, n:2 * n] = rate_rows
+    return out
+
+
+def second_order_matrices(mass, damping, stiffness, aero_stiffness, *, lag_states: int = 0):
+    """A0, A1, A2 of ``M qdd + U C qdot + (K + U^2 K_a) q = 0`` with ``x = [q, qdot]`` (module docstring).
+
+    All matrices (..., n, n), broadcasting over leading axes; M is factorised once for the three
+    right-hand sides. ``lag_states`` zero rows and columns are appended for the caller to fill.
+    """
+    mass, damping, stiffness, aero_stiffness = np.broadcast_arrays(
+        *(np.asarray(x) for x in (mass, damping, stiffness, aero_stiffness)))
+    n = mass.shape[-1]
+    rows = -np.linalg.solve(mass, np.concatenate([stiffness, damping, aero_stiffness], axis=-1))
+    k, c, ka = rows[..., :n], rows[..., n:2 * n], rows[..., 2 * n:]
+    zero = np.zeros_like(k)
+    return (first_order_matrix(k, zero, lag_states=lag_states),
+            first_order_matrix(zero, c, kinematic=False, lag_states=lag_states),
+            first_order_matrix(ka, zero, kinematic=False, lag_states=lag_states))
+
+
 def second_order_system(*, mass, damping, stiffness, aero_stiffness, dof_names, dof_scale=None) -> PolynomialSystem:
-    """Assemble :class:`PolynomialSystem` from second-order matrices.
+    """Assemble :class:`PolynomialSystem` from second-order matrices (:func:`second_order_matrices`).
 
     Parameters
     ----------
@@ -109,23 +154,17 @@ def second_order_system(*, mass, damping, stiffness, aero_stiffness, dof_names, 
         Names of the n coordinates.
     """
     mass = np.asarray(mass, dtype=float)
-    n = mass.shape[-1]
     try:
         np.linalg.cholesky(0.5 * (mass + mass.T))
     except np.linalg.LinAlgError:
         raise InputError(f"total mass matrix is not positive definite: {mass.tolist()!r}") from None
-    solve = np.linalg.solve
-    zero = np.zeros((n, n))
-    eye = np.eye(n)
-    a0 = np.block([[zero, eye], [-solve(mass, stiffness), zero]])
-    a1 = np.block([[zero, zero], [zero, -solve(mass, damping)]])
-    a2 = np.block([[zero, zero], [-solve(mass, aero_stiffness), zero]])
     form = SecondOrderForm(
         mass=mass,
         damping=np.asarray(damping, dtype=float),
         stiffness=np.asarray(stiffness, dtype=float),
         aero_stiffness=np.asarray(aero_stiffness, dtype=float),
     )
+    a0, a1, a2 = second_order_matrices(form.mass, form.damping, form.stiffness, form.aero_stiffness)
     return PolynomialSystem(
         a0=a0, a1=a1, a2=a2, dof_names=tuple(dof_names), second_order=form,
         dof_scale=None if dof_scale is None else np.asarray(dof_scale, dtype=float),

@@ -6,22 +6,9 @@ Three closed routes, all exact to round-off:
 eigenvalue problem :math:`(A_0 + U A_1 + U^2 A_2)v = 0` in :math:`U`, solved by companion
 linearisation as one generalised eigenvalue problem.
 
-**Flutter, two-degree-of-freedom second-order systems (Routh-Hurwitz).** The characteristic
-polynomial :math:`\\det(M s^2 + U C s + K_0 + U^2 K_2) = a_4 s^4 + a_3 s^3 + a_2 s^2 + a_1 s + a_0`
-has coefficients that are polynomials in U:
-
-.. math::
-
-    a_4 = |M|,\\; a_3 = U D(M, C),\\; a_2 = D(M, K_0) + U^2[D(M, K_2) + |C|],\\;
-    a_1 = U D(C, K_0) + U^3 D(C, K_2),\\; a_0 = |K_0 + U^2 K_2|,
-
-with the mixed determinant :math:`D(X, Y) = x_{11}y_{22} + x_{22}y_{11} - x_{12}y_{21} - x_{21}y_{12}`.
-A pair of roots sits on the imaginary axis where the Hurwitz determinant
-:math:`\\Delta_3 = a_3 a_2 a_1 - a_4 a_1^2 - a_3^2 a_0` vanishes, at frequency
-:math:`\\omega^2 = a_1/a_3`; :math:`\\Delta_3` is a polynomial in U, so the flutter speeds are
-its real roots. Without damping (:math:`C = 0`, steady aerodynamics) the polynomial is
-biquadratic and the boundary is the zero of its discriminant :math:`a_2^2 - 4a_4a_0`, where the
-two frequencies coalesce, at :math:`\\omega^2 = a_2/(2a_4)`.
+**Flutter, two-degree-of-freedom second-order systems (Routh-Hurwitz).** The closed form of
+:mod:`wingflutter.numerics.hurwitz`, the one kernel shared with the batch solver: the Hurwitz
+determinant of the characteristic quartic is :math:`U^2 P(U^2)` with P quadratic.
 
 **Flutter, any damped polynomial system (bialternate sum).** :math:`A(U)` has a pair
 :math:`\\pm i\\omega` exactly where the Kronecker sum :math:`A\\oplus A = A\\otimes I + I\\otimes A`,
@@ -54,17 +41,17 @@ with :math:`w = D v`.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
-from numpy.polynomial import polynomial as P
 
-from wingflutter.core.validate import InputError
 from wingflutter.core.state_space import PolynomialSystem, SecondOrderForm
+from wingflutter.numerics.hurwitz import (  # noqa: F401 (the 2-DOF boundary is re-exported here)
+    first_flutter_speed_2dof, flutter_crossings_2dof, hurwitz_quadratic, quadratic_roots,
+)
 
 ROOT_IMAG_TOL = 1e-7
 # Below this reciprocal condition number the reduced-time pencil's roots are noise (Peters strip
@@ -129,67 +116,13 @@ def divergence_speeds(system: PolynomialSystem) -> np.ndarray:
     return _positive_real(polynomial_eigenvalues(system.a0, system.a1, system.a2))
 
 
-def _mixed(x, y):
-    return x[..., 0, 0] * y[..., 1, 1] + x[..., 1, 1] * y[..., 0, 0] - x[..., 0, 1] * y[..., 1, 0] - x[..., 1, 0] * y[..., 0, 1]
-
-
-def characteristic_coefficients(form: SecondOrderForm) -> list[np.ndarray]:
-    """Coefficients a0..a4 of the 2-DOF characteristic polynomial, each a polynomial in U.
-
-    Returns a list ``[a0, a1, a2, a3, a4]`` of ascending-power coefficient arrays in U.
-    """
-    m, c, k0, k2 = form.mass, form.damping, form.stiffness, form.aero_stiffness
-    det = np.linalg.det
-    a4 = np.array([det(m)])
-    a3 = np.array([0.0, _mixed(m, c)])
-    a2 = np.array([_mixed(m, k0), 0.0, _mixed(m, k2) + det(c)])
-    a1 = np.array([0.0, _mixed(c, k0), 0.0, _mixed(c, k2)])
-    a0 = np.array([det(k0), 0.0, _mixed(k0, k2), 0.0, det(k2)])
-    return [a0, a1, a2, a3, a4]
-
-
-def hurwitz_polynomial(form: SecondOrderForm) -> np.ndarray:
-    """Delta_3(U) (damped) or the discriminant a2^2 - 4 a4 a0 (undamped), ascending in U."""
-    a0, a1, a2, a3, a4 = characteristic_coefficients(form)
-    if not np.any(form.damping):
-        return P.polysub(P.polymul(a2, a2), 4.0 * P.polymul(a4, a0))
-    return P.polysub(P.polysub(P.polymul(P.polymul(a3, a2), a1), P.polymul(a4, P.polymul(a1, a1))), P.polymul(P.polymul(a3, a3), a0))
-
-
-def _real_roots(poly: np.ndarray) -> np.ndarray:
-    poly = np.trim_zeros(np.asarray(poly, dtype=float), "b")
-    if poly.size < 2:
-        return np.empty(0)
-    # Work in u = U / s with s the geometric root scale of the outer coefficients, so that the
-    # thresholds below are relative whatever the units (speeds of 1e-4 m/s or 1e4 m/s).
-    nonzero = np.flatnonzero(poly)
-    lo, hi = nonzero[0], nonzero[-1]
-    s = (abs(poly[lo]) / abs(poly[hi])) ** (1.0 / (hi - lo)) if hi > lo else 1.0
-    poly = poly * s ** np.arange(poly.size)
-    scale = np.max(np.abs(poly))
-    poly = np.where(np.abs(poly) < 1e-13 * scale, 0.0, poly)
-    poly = np.trim_zeros(poly, "b")
-    lead_zeros = np.argmax(poly != 0.0)
-    roots = P.polyroots(poly[lead_zeros:]) if poly.size - lead_zeros > 1 else np.empty(0)
-    return s * _positive_real(roots)
-
-
 def hurwitz_flutter_speeds(form: SecondOrderForm) -> list[tuple[float, float]]:
-    """Speeds U [m/s] and frequencies omega [rad/s] where a 2-DOF system has a neutral pair.
+    """Speeds U [m/s] and frequencies omega [rad/s] where a 2-DOF system has a neutral pair, ascending.
 
-    Roots of :func:`hurwitz_polynomial` at which the neutral frequency is real and positive and
-    the static stiffness is positive (a0 > 0).
+    The crossings of :func:`~wingflutter.numerics.hurwitz.flutter_crossings_2dof`, touching points
+    included.
     """
-    if form.mass.shape != (2, 2):
-        raise ValueError("the Routh-Hurwitz boundary is implemented for 2-DOF systems")
-    a0, a1, a2, a3, a4 = characteristic_coefficients(form)
-    undamped = not np.any(form.damping)
-    out = []
-    for u in _real_roots(hurwitz_polynomial(form)):
-        w2 = P.polyval(u, a2) / (2.0 * a4[0]) if undamped else P.polyval(u, a1) / P.polyval(u, a3)
-        if w2 > 0.0 and P.polyval(u, a0) > 0.0 and (not undamped or P.polyval(u, a2) > 0.0):
-            out.append((float(u), float(np.sqrt(w2))))
-    return out
+    return [(u, w) for u, w, _ in flutter_crossings_2dof(form)]
 
 
 def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6, reduced: bool = True) -> list[tuple[float, float]]:
@@ -449,161 +382,7 @@ def _direction(system: PolynomialSystem, u: float, kind: str) -> int:
     return int(above) - int(below)
 
 
-def hurwitz_quadratic(form: SecondOrderForm) -> tuple[tuple[float, float, float], bool]:
-    """Coefficients (p0, p1, p2) of the 2-DOF boundary polynomial in W = U^2, and whether undamped.
-
-    With :math:`a_3 = U A_3`, :math:`a_2 = B_0 + B_2 W`, :math:`a_1 = U(C_1 + C_3 W)` and
-    :math:`a_0 = D_0 + D_2 W + D_4 W^2`, the Hurwitz determinant factors as
-    :math:`\\Delta_3 = U^2 P(W)`,
-
-    .. math::
-
-        P(W) = A_3 (B_0 + B_2 W)(C_1 + C_3 W) - a_4 (C_1 + C_3 W)^2 - A_3^2 (D_0 + D_2 W + D_4 W^2),
-
-    a quadratic in W, so the exact flutter speed is a closed-form square root. Undamped systems use
-    the discriminant :math:`(B_0 + B_2 W)^2 - 4 a_4 (D_0 + D_2 W + D_4 W^2)`, also quadratic in W.
-    """
-    return _boundary_quadratic(_scalar_coefficients(form))
-
-
-def _boundary_quadratic(coefficients) -> tuple[tuple[float, float, float], bool]:
-    """(p0, p1, p2) and whether undamped, from the coefficients of :func:`_scalar_coefficients`."""
-    a4, a3_, b0, b2, c1, c3, d0, d2, d4 = coefficients
-    if a3_ == 0.0 and c1 == 0.0 and c3 == 0.0:
-        terms = ((b0 * b0, -4 * a4 * d0), (2 * b0 * b2, -4 * a4 * d2), (b2 * b2, -4 * a4 * d4))
-        return tuple(_cancelled(t) for t in terms), True
-    terms = (
-        (a3_ * b0 * c1, -a4 * c1 * c1, -a3_ * a3_ * d0),
-        (a3_ * b0 * c3, a3_ * b2 * c1, -2 * a4 * c1 * c3, -a3_ * a3_ * d2),
-        (a3_ * b2 * c3, -a4 * c3 * c3, -a3_ * a3_ * d4),
-    )
-    return tuple(_cancelled(t) for t in terms), False
-
-
-def _cancelled(terms) -> float:
-    """Sum of ``terms``, or exactly 0.0 where it is only the round-off of their cancellation.
-
-    At a repeated in-vacuo frequency (omega_h = omega_alpha) or a symmetric layout the products
-    cancel exactly in exact arithmetic; the round-off left over has a random sign that would
-    otherwise decide whether the section is "unstable from U -> 0+" or has a flutter root at
-    U ~ 1e-8 b omega_alpha.
-    """
-    total = math.fsum(terms)
-    return 0.0 if abs(total) <= 1e-12 * sum(abs(t) for t in terms) else total
-
-
-def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, speed_max: float = math.inf):
-    """Exact first destabilising flutter speed U [m/s] and frequency [rad/s] of a 2-DOF system.
-
-    Closed form from :func:`hurwitz_quadratic`: the smallest root W of P(W) in
-    [speed_min^2, speed_max^2] where P turns from positive (stable) to negative, with a positive
-    neutral frequency and positive static stiffness. Returns ``(0.0, omega)`` when P(0) < 0
-    (unstable from U -> 0+) and ``None`` if there is no flutter in the range.
-    """
-    matrices, omega_scale, speed_scale = _normalised(form)
-    coefficients = _coefficients_from_lists(*matrices)
-    (p0, p1, p2), undamped = _boundary_quadratic(coefficients)
-    a4, a3, b0, b2, c1, c3, d0, d2, d4 = coefficients
-    if not undamped and (a3 <= 0.0 or c1 <= 0.0):
-        # Hurwitz needs a3 = U A3 > 0 and a1 ~ U C1 > 0 as U -> 0+; A3 is the same at every speed,
-        # so A3 <= 0 (negative total aerodynamic damping) means unstable at every U > 0, and
-        # the roots of P(W) are then no stability boundaries at all.
-        if speed_min == 0.0:
-            return 0.0, omega_scale * math.sqrt(c1 / a3) if c1 * a3 > 0.0 else 0.0
-        if a3 <= 0.0:
-            return None
-    if not undamped and p0 < 0.0 and speed_min == 0.0:
-        return 0.0, omega_scale * math.sqrt(c1 / a3) if c1 * a3 > 0.0 else 0.0
-    lo, hi = (speed_min * speed_scale) ** 2, (speed_max * speed_scale) ** 2
-    for w in _quadratic_roots(p0, p1, p2):
-        # A double root (slope zero up to round-off) only touches the boundary: no crossing.
-        if w < lo or w > hi or p1 + 2.0 * p2 * w >= -1e-9 * abs(p1):
-            continue
-        stiffness = d0 + d2 * w + d4 * w * w
-        if undamped:
-            w2 = (b0 + b2 * w) / (2.0 * a4)
-        else:
-            w2 = (c1 + c3 * w) / a3 if a3 != 0.0 else -1.0
-        # stiffness == 0 identically for a free plunge (k_h = 0): a neutral rigid-body root, not divergence
-        if w2 > 0.0 and stiffness >= 0.0:
-            return math.sqrt(w) / speed_scale, omega_scale * math.sqrt(w2)
-    return None
-
-
-def _normalised(form: SecondOrderForm):
-    """Matrices of ``form`` made O(1), with the frequency and speed scales that undo it.
-
-    The coordinates are scaled to unit mass diagonal, time by ``omega_scale`` (the largest
-    stiffness entry becomes 1) and speed by ``speed_scale`` (the damping and aerodynamic
-    stiffness entries become at most 1), so that the products of the Hurwitz quadratic neither
-    overflow nor underflow for any physically representable section: the exact roots are
-    ``U = u / speed_scale`` and ``omega = omega_scale * w``.
-    """
-    m, c, k, q = (x.tolist() for x in (form.mass, form.damping, form.stiffness, form.aero_stiffness))
-    d = (1.0 / math.sqrt(m[0][0]), 1.0 / math.sqrt(m[1][1]))
-
-    def scaled(x, factor=1.0):
-        return [[x[i][j] * d[i] * d[j] * factor for j in range(2)] for i in range(2)]
-
-    def largest(x):
-        return max(abs(v) for row in x for v in row)
-
-    m, c, k, q = scaled(m), scaled(c), scaled(k), scaled(q)
-    k_max = largest(k)
-    omega = math.sqrt(k_max) if k_max > 0.0 else 1.0
-    k, q, c = _scaled_by(k, omega**-2), _scaled_by(q, omega**-2), _scaled_by(c, 1.0 / omega)
-    speed = max(largest(c), math.sqrt(largest(q))) or 1.0
-    return (m, _scaled_by(c, 1.0 / speed), k, _scaled_by(q, speed**-2)), omega, speed
-
-
-def _scaled_by(x, factor: float):
-    """Nested 2x2 list ``x`` times ``factor``."""
-    return [[v * factor for v in row] for row in x]
-
-
-def _scalar_coefficients(form: SecondOrderForm):
-    """(a4, A3, B0, B2, C1, C3, D0, D2, D4) of :func:`hurwitz_quadratic` as Python floats."""
-    return _coefficients_from_lists(*(x.tolist() for x in (form.mass, form.damping, form.stiffness, form.aero_stiffness)))
-
-
-def _coefficients_from_lists(mass, damping, stiffness, aero_stiffness):
-    """:func:`_scalar_coefficients` of 2x2 nested lists."""
-    (m11, m12), (m21, m22) = mass
-    (c11, c12), (c21, c22) = damping
-    (k11, k12), (k21, k22) = stiffness
-    (q11, q12), (q21, q22) = aero_stiffness
-
-    def mixed(x11, x12, x21, x22, y11, y12, y21, y22):
-        return (x11 * y22, x22 * y11, -x12 * y21, -x21 * y12)
-
-    # Each coefficient is summed by _cancelled so that one that vanishes identically (e.g. the
-    # total damping a3 for r^2 = 1/4, a = 0) is exactly zero in every choice of units.
-    a4 = _cancelled((m11 * m22, -m12 * m21))
-    a3 = _cancelled(mixed(m11, m12, m21, m22, c11, c12, c21, c22))
-    b0 = _cancelled(mixed(m11, m12, m21, m22, k11, k12, k21, k22))
-    b2 = _cancelled(mixed(m11, m12, m21, m22, q11, q12, q21, q22) + (c11 * c22, -c12 * c21))
-    c1 = _cancelled(mixed(c11, c12, c21, c22, k11, k12, k21, k22))
-    c3 = _cancelled(mixed(c11, c12, c21, c22, q11, q12, q21, q22))
-    d0 = _cancelled((k11 * k22, -k12 * k21))
-    d2 = _cancelled(mixed(k11, k12, k21, k22, q11, q12, q21, q22))
-    d4 = _cancelled((q11 * q22, -q12 * q21))
-    return a4, a3, b0, b2, c1, c3, d0, d2, d4
-
-
 def _quadratic_roots(p0: float, p1: float, p2: float) -> list[float]:
-    """Real non-negative roots of p0 + p1 x + p2 x^2, ascending, without cancellation."""
-    # Scale first: for extreme inputs (b ~ 1e30 m) p1 * p1 would overflow although the roots are finite.
-    scale = max(abs(p0), abs(p1), abs(p2))
-    if not math.isfinite(scale):
-        raise InputError("the flutter boundary polynomial overflows: the section's numbers are out of floating-point range")
-    if scale == 0.0:
-        return []
-    p0, p1, p2 = p0 / scale, p1 / scale, p2 / scale
-    if p2 == 0.0:
-        return [] if p1 == 0.0 else [x for x in (-p0 / p1,) if x >= 0.0]
-    disc = _cancelled((p1 * p1, -4.0 * p2 * p0))
-    if disc < 0.0:
-        return []
-    q = -0.5 * (p1 + math.copysign(math.sqrt(disc), p1))
-    roots = [q / p2] + ([p0 / q] if q != 0.0 else [])
-    return sorted(x for x in roots if x >= 0.0)
+    """Real non-negative roots of p0 + p1 x + p2 x^2, ascending (:func:`~wingflutter.numerics.hurwitz.quadratic_roots`)."""
+    roots, _ = quadratic_roots(p0, p1, p2)
+    return sorted(float(x) for x in roots if x >= 0.0)

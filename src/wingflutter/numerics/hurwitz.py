@@ -1,0 +1,401 @@
+"""The exact flutter boundary of two-degree-of-freedom second-order systems, for arrays of designs.
+
+One kernel serves the per-design analysis (:func:`first_flutter_speed_2dof`) and the batch solver
+(:mod:`wingflutter.campaign.batch`); every function broadcasts over leading axes of designs, so
+one design is an array of shape ``()``.
+
+**The quartic.** :math:`\\det(M s^2 + U C s + K + U^2 K_a) = a_4 s^4 + U a_3 s^3 + (b_0 + b_2 W)s^2
++ U(c_1 + c_3 W)s + d_0 + d_2 W + d_4 W^2` with :math:`W = U^2` [m^2/s^2] (:class:`Quartic`):
+
+.. math::
+
+    a_4 = |M|,\\; a_3 = D(M, C),\\; b_0 = D(M, K),\\; b_2 = D(M, K_a) + |C|,\\;
+    c_1 = D(C, K),\\; c_3 = D(C, K_a),\\; d_0 = |K|,\\; d_2 = D(K, K_a),\\; d_4 = |K_a|,
+
+with the mixed determinant :math:`D(X, Y) = x_{11}y_{22} + x_{22}y_{11} - x_{12}y_{21} - x_{21}y_{12}`.
+
+**The boundary.** A pair :math:`\\pm i\\omega` lies on the imaginary axis where the Hurwitz
+determinant :math:`\\Delta_3 = a_3a_2a_1 - a_4a_1^2 - a_3^2a_0` vanishes, and
+:math:`\\Delta_3 = U^2 P(W)` with P a *quadratic* in W (:func:`boundary_quadratic`), so every
+boundary speed is a closed-form square root, at :math:`\\omega^2 = (c_1 + c_3 W)/a_3`. An even
+quartic (:math:`a_3 = c_1 = c_3 = 0`: no damping, or damping that cancels identically) has
+:math:`\\Delta_3 \\equiv 0`; its boundary is where the two roots :math:`s^2` of the biquadratic
+coalesce, the zero of the discriminant :math:`P(W) = a_2^2 - 4a_4a_0`, at
+:math:`\\omega^2 = a_2/(2a_4)`.
+
+**Direction, per branch.** Orlando's formula :math:`\\Delta_3 = a_4^3\\prod_{i<j}(\\lambda_i+\\lambda_j)`
+factors, at a crossing pair :math:`\\lambda_{1,2} = \\sigma \\pm i\\omega`, into
+:math:`2\\sigma\\,(\\lambda_3+\\lambda_4)` times a positive number, and
+:math:`\\lambda_3 + \\lambda_4 = -U a_3/a_4` there. So the crossing branch destabilises
+(:math:`d\\sigma/dU > 0`) exactly where :math:`P'(W)\\,a_3 < 0`, whatever the other pair does (it
+may be stable, unstable or real past divergence). At a root of the quadratic
+:math:`P'(W) = \\pm\\sqrt{p_1^2 - 4p_2p_0}`, with the sign fixed by which root it is
+(:func:`quadratic_roots`), so no round-off decides the direction; a double root (the discriminant
+cancels) only touches the boundary. For the even quartic the flutter onset is where the
+discriminant turns negative (:math:`P'(W) < 0`).
+
+**Instability from** :math:`U \\to 0^+`: the Routh-Hurwitz conditions on the leading terms,
+:math:`a_3 > 0`, :math:`c_1 > 0` and :math:`P(0^+) > 0` (the first nonzero coefficient of P),
+fail (:func:`unstable_from_zero`). The growing branch is the in-vacuo mode with the largest
+first-order growth rate :math:`\\sigma'(0) = -\\phi^T C\\phi/(2\\phi^T M\\phi)` [1/m]; its frequency is
+its still-air value (:func:`growing_mode_at_rest`).
+
+**Numerical care.** Every coefficient is a short sum of products that cancels exactly in exact
+arithmetic at a repeated in-vacuo frequency or a symmetric layout (e.g. :math:`a_3` for
+:math:`r^2 = 1/4`, :math:`a = 0`); :func:`cancelled` returns exactly zero where the sum is below
+the round-off of its terms, so that no round-off sign decides "unstable from U -> 0+" or a
+flutter root at :math:`U \\sim 10^{-8} b\\omega_\\alpha`. Before any product is formed,
+:func:`normalised` scales coordinates, time and speed by powers of two, which is exact in binary
+floating point: the scaled problem has the same roots to the last bit, and its products neither
+overflow nor underflow for any representable section. Quadratics are solved with the
+cancellation-free formula :math:`t = -(p_1 + \\mathrm{sign}(p_1)\\sqrt{p_1^2-4p_2p_0})/2`, roots
+:math:`t/p_2` and :math:`p_0/t`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.core.state_space import SecondOrderForm, second_order_matrices
+from wingflutter.core.validate import InputError
+
+# Each coefficient is a sum of at most six products of up to six rounded factors, whose entries
+# carry a few ulps from their assembly: the sum of a cancellation is at most a few hundred eps of
+# the sum of the magnitudes. 4096 eps (9e-13) is an order of magnitude above that and many orders
+# below a physical cancellation (the nearest physical one, a coefficient of a section a relative
+# 1e-9 away from a symmetric layout, is 1e-9 of its terms).
+CANCELLATION = 4096 * np.finfo(float).eps
+
+
+def cancelled(*terms):
+    """Sum of ``terms`` (arrays), exactly 0 where it is only the round-off of their cancellation.
+
+    Complex terms (complex-step derivatives) have only their real part snapped: the imaginary
+    part is the derivative, which a cancellation of the value does not make zero.
+    """
+    total = sum(terms)
+    size = sum(np.abs(np.real(t)) for t in terms)
+    noise = np.abs(np.real(total)) <= CANCELLATION * size
+    if np.iscomplexobj(total):
+        return total - noise * np.real(total)
+    return np.where(noise, 0.0, total)
+
+
+def _entries(x):
+    return x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1]
+
+
+def _det(x):
+    x11, x12, x21, x22 = _entries(x)
+    return x11 * x22, -x12 * x21
+
+
+def _mixed(x, y):
+    x11, x12, x21, x22 = _entries(x)
+    y11, y12, y21, y22 = _entries(y)
+    return x11 * y22, x22 * y11, -x12 * y21, -x21 * y12
+
+
+@dataclass(frozen=True)
+class Quartic:
+    """Coefficients of the characteristic quartic in s and W = U^2 (module docstring), arrays over designs.
+
+    Units follow the matrices: with M [kg/m-like], C per unit U, K, K_a per unit U^2, ``a4`` has
+    the units of |M|; only signs and ratios enter the boundary.
+    """
+
+    a4: np.ndarray
+    a3: np.ndarray
+    b0: np.ndarray
+    b2: np.ndarray
+    c1: np.ndarray
+    c3: np.ndarray
+    d0: np.ndarray
+    d2: np.ndarray
+    d4: np.ndarray
+
+    @property
+    def even(self) -> np.ndarray:
+        """True where the quartic is even in s (no odd terms at any speed): the biquadratic boundary."""
+        return (np.real(self.a3) == 0.0) & (np.real(self.c1) == 0.0) & (np.real(self.c3) == 0.0)
+
+    def at(self, speed):
+        """(a4, a3 U, a2, a1, a0): the coefficients of s^4 .. s^0 at speed U [m/s]."""
+        w = speed * speed
+        return (self.a4, speed * self.a3, self.b0 + w * self.b2, speed * (self.c1 + w * self.c3),
+                self.d0 + w * (self.d2 + w * self.d4))
+
+    def take(self, index) -> "Quartic":
+        """The designs ``index`` (any numpy index of the broadcast leading shape)."""
+        shape = np.broadcast_shapes(*(np.shape(v) for v in vars(self).values()))
+        return Quartic(**{k: np.broadcast_to(v, shape)[index] for k, v in vars(self).items()})
+
+
+def quartic(mass, damping, stiffness, aero_stiffness) -> Quartic:
+    """:class:`Quartic` of ``M qdd + U C qd + (K + U^2 K_a) q = 0``, matrices of shape (..., 2, 2)."""
+    m, c, k, q = mass, damping, stiffness, aero_stiffness
+    return Quartic(
+        a4=cancelled(*_det(m)), a3=cancelled(*_mixed(m, c)), b0=cancelled(*_mixed(m, k)),
+        b2=cancelled(*_mixed(m, q), *_det(c)), c1=cancelled(*_mixed(c, k)), c3=cancelled(*_mixed(c, q)),
+        d0=cancelled(*_det(k)), d2=cancelled(*_mixed(k, q)), d4=cancelled(*_det(q)),
+    )
+
+
+def boundary_quadratic(q: Quartic):
+    """(p0, p1, p2) of the boundary polynomial P(W) = p0 + p1 W + p2 W^2 (module docstring).
+
+    :math:`\\Delta_3/U^2` where the quartic has odd terms, the discriminant of the biquadratic where
+    it is even (:attr:`Quartic.even`).
+    """
+    a4, a3, b0, b2, c1, c3, d0, d2, d4 = (q.a4, q.a3, q.b0, q.b2, q.c1, q.c3, q.d0, q.d2, q.d4)
+    even = q.even
+    odd = (
+        cancelled(a3 * b0 * c1, -a4 * c1 * c1, -a3 * a3 * d0),
+        cancelled(a3 * b0 * c3, a3 * b2 * c1, -2.0 * a4 * c1 * c3, -a3 * a3 * d2),
+        cancelled(a3 * b2 * c3, -a4 * c3 * c3, -a3 * a3 * d4),
+    )
+    discriminant = (cancelled(b0 * b0, -4.0 * a4 * d0), cancelled(2.0 * b0 * b2, -4.0 * a4 * d2),
+                    cancelled(b2 * b2, -4.0 * a4 * d4))
+    return tuple(np.where(even, e, o) for e, o in zip(discriminant, odd))
+
+
+def quadratic_roots(p0, p1, p2):
+    """Real roots x of p0 + p1 x + p2 x^2 and the sign of the slope p1 + 2 p2 x at each.
+
+    Returns
+    -------
+    roots, slopes : ndarray, shape (2,) + the broadcast shape
+        NaN where a root is absent (complex, or no quadratic); a double root appears once, with
+        slope 0. The slope signs are exact: :math:`\\pm\\sqrt{p_1^2 - 4p_2p_0}` by construction.
+    """
+    p0, p1, p2 = np.broadcast_arrays(*(np.asarray(p, dtype=float) for p in (p0, p1, p2)))
+    # A power-of-two scale (exact) keeps p1 * p1 finite for extreme but finite coefficients.
+    _, exponent = np.frexp(np.maximum(np.maximum(np.abs(p0), np.abs(p1)), np.abs(p2)))
+    p0, p1, p2 = (np.ldexp(p, -exponent) for p in (p0, p1, p2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = cancelled(p1 * p1, -4.0 * p2 * p0)
+        signed = np.copysign(np.sqrt(np.where(disc >= 0.0, disc, np.nan)), p1)
+        t = -0.5 * (p1 + signed)
+        quadratic = p2 != 0.0
+        first = np.where(quadratic, t / p2, -p0 / p1)
+        second = np.where(quadratic & (disc > 0.0), p0 / t, np.nan)
+        slopes = np.stack([np.where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed)])
+    roots = np.stack([first, second])
+    return np.where(np.isfinite(roots), roots, np.nan), slopes
+
+
+@dataclass(frozen=True)
+class Crossings:
+    """The two candidate boundary crossings of every design, each array of shape (2,) + designs.
+
+    Attributes
+    ----------
+    w : ndarray
+        W = U^2 of a crossing at U > 0 with a positive neutral frequency, NaN where none.
+    omega2 : ndarray
+        omega^2 of the neutral pair there.
+    direction : ndarray
+        +1 where the crossing branch destabilises with increasing speed, -1 where it
+        re-stabilises, 0 where it only touches.
+    """
+
+    w: np.ndarray
+    omega2: np.ndarray
+    direction: np.ndarray
+
+
+def crossings(q: Quartic) -> Crossings:
+    """Every flutter crossing of the boundary of :class:`Quartic` ``q`` (module docstring)."""
+    w, slope = quadratic_roots(*boundary_quadratic(q))
+    even = q.even
+    with np.errstate(divide="ignore", invalid="ignore"):
+        omega2 = np.where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
+    direction = np.where(even, -slope, -slope * np.sign(q.a3))
+    valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
+    return Crossings(w=np.where(valid, w, np.nan), omega2=np.where(valid, omega2, np.nan), direction=direction)
+
+
+def unstable_from_zero(q: Quartic) -> np.ndarray:
+    """True where a branch with odd terms is unstable for every small U > 0 (module docstring)."""
+    p0, p1, p2 = boundary_quadratic(q)
+    leading = np.where(p0 != 0.0, p0, np.where(p1 != 0.0, p1, p2))
+    return ~q.even & ((q.a3 <= 0.0) | (q.c1 <= 0.0) | (leading < 0.0))
+
+
+def unstable_at(q: Quartic, speed) -> np.ndarray:
+    """True where a root of the quartic has a positive real part at ``speed`` [m/s].
+
+    Odd quartic: the Routh-Hurwitz conditions :math:`a_3, a_2, a_1, a_0 > 0` and :math:`\\Delta_3 > 0`
+    (with :math:`a_4 > 0`) fail. Even quartic: a root :math:`z = s^2` of :math:`a_4 z^2 + a_2 z + a_0`
+    is complex (discriminant < 0) or positive (:math:`a_0 < 0` or :math:`a_2 < 0`).
+    """
+    _, a3, a2, a1, a0 = q.at(speed)
+    p0, p1, p2 = boundary_quadratic(q)
+    w = speed * speed
+    p = p0 + w * (p1 + w * p2)
+    stable = np.where(q.even, (p >= 0.0) & (a0 >= 0.0) & (a2 >= 0.0), (a3 > 0.0) & (a2 > 0.0) & (a1 > 0.0) & (a0 > 0.0) & (p > 0.0))
+    return ~stable
+
+
+@dataclass(frozen=True)
+class Normalised:
+    """A 2-DOF second-order system scaled by powers of two (:func:`normalised`).
+
+    Attributes
+    ----------
+    mass, damping, stiffness, aero_stiffness : ndarray (..., 2, 2)
+        The scaled matrices, entries O(1).
+    frequency_unit : ndarray (...)
+        [rad/s]: a scaled frequency times this is the physical omega.
+    speed_unit : ndarray (...)
+        [m/s]: a scaled speed times this is the physical U.
+    quartic : Quartic
+        Of the scaled matrices.
+    """
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    aero_stiffness: np.ndarray
+    frequency_unit: np.ndarray
+    speed_unit: np.ndarray
+    quartic: Quartic
+
+
+def _power_of_two(x, root: int = 1):
+    """2^e with 2^(root e) within a factor 2 of x > 0 (1 where x = 0), exact to build and apply."""
+    _, exponent = np.frexp(x)
+    return np.where(x > 0.0, np.ldexp(1.0, exponent // root), 1.0)
+
+
+def _largest(x):
+    return np.max(np.abs(np.real(x)), axis=(-2, -1))
+
+
+def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
+    """Scale coordinates to a mass diagonal within a factor 2 of 1, time so that the largest
+    stiffness entry is O(1), and speed so that the damping and aerodynamic stiffness entries are
+    at most O(1); all factors are powers of two, so the scaled roots are the exact roots.
+    """
+    m, c, k, q = (np.asarray(x) for x in (mass, damping, stiffness, aero_stiffness))
+    diagonal = np.real(np.stack([m[..., 0, 0], m[..., 1, 1]], axis=-1))
+    d = 1.0 / _power_of_two(diagonal, 2)
+    coordinates = d[..., :, None] * d[..., None, :]
+    m, c, k, q = (x * coordinates for x in (m, c, k, q))
+    # Time in units of 1/omega: M q'' + U (C/omega) q' + (K + U^2 K_a)/omega^2 q = 0.
+    omega = _power_of_two(_largest(k), 2)[..., None, None]
+    k, q, c = k / (omega * omega), q / (omega * omega), c / omega
+    # Speed in units of 1/speed: u = U speed makes u c_n = U C/omega and u^2 q_n = U^2 K_a/omega^2.
+    speed = np.maximum(_power_of_two(_largest(c)), _power_of_two(_largest(q), 2))[..., None, None]
+    c, q = c / speed, q / (speed * speed)
+    return Normalised(mass=m, damping=c, stiffness=k, aero_stiffness=q, frequency_unit=omega[..., 0, 0],
+                      speed_unit=1.0 / speed[..., 0, 0], quartic=quartic(m, c, k, q))
+
+
+def growing_mode_at_rest(mass, damping, stiffness) -> np.ndarray:
+    """omega [rad/s] at U = 0 of the in-vacuo mode whose damping grows fastest with U (module docstring)."""
+    roots, _ = quadratic_roots(cancelled(*_det(stiffness)), cancelled(*_mixed(mass, stiffness)), cancelled(*_det(mass)))
+    omega2 = -roots
+    m11, m12, m21, m22 = (x[None] for x in _entries(mass))
+    k11, k12, k21, k22 = (x[None] for x in _entries(stiffness))
+    # (K - omega^2 M) phi = 0 from whichever row of the singular matrix is the larger.
+    top = (-(k12 - omega2 * m12), k11 - omega2 * m11)
+    bottom = (k22 - omega2 * m22, -(k21 - omega2 * m21))
+    use_top = top[0] ** 2 + top[1] ** 2 >= bottom[0] ** 2 + bottom[1] ** 2
+    p1, p2 = (np.where(use_top, t, b) for t, b in zip(top, bottom))
+    c11, c12, c21, c22 = (x[None] for x in _entries(damping))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        num = p1 * (c11 * p1 + c12 * p2) + p2 * (c21 * p1 + c22 * p2)
+        den = p1 * (m11 * p1 + m12 * p2) + p2 * (m21 * p1 + m22 * p2)
+        rate = np.where((omega2 > 0.0) & np.isfinite(num / den), -num / (2.0 * den), -np.inf)
+    fastest = np.argmax(rate, axis=0)
+    return np.sqrt(np.take_along_axis(np.where(omega2 > 0.0, omega2, np.nan), fastest[None], axis=0)[0])
+
+
+def growing_mode_frequency(form: Normalised, speed) -> np.ndarray:
+    """|Im lambda| [rad/s, scaled] of the root with the largest real part at scaled ``speed``.
+
+    The eigenvalues of A(U) of :func:`~wingflutter.core.state_space.second_order_matrices`; 0 for a
+    real (aperiodic) root.
+    """
+    a0, a1, a2 = second_order_matrices(form.mass, form.damping, form.stiffness, form.aero_stiffness)
+    u = np.asarray(speed)[..., None, None]
+    lam = np.linalg.eigvals(a0 + u * a1 + u * u * a2)
+    fastest = np.argmax(lam.real, axis=-1)
+    return np.abs(np.take_along_axis(lam, fastest[..., None], axis=-1)[..., 0].imag)
+
+
+def first_flutter(form: Normalised, speed_min, speed_max):
+    """First destabilising flutter crossing in [speed_min, speed_max] (scaled speeds), per design.
+
+    Returns
+    -------
+    speed, omega : ndarray
+        Scaled U and omega of the first destabilising crossing, NaN where there is none; 0 and
+        the growing mode's still-air frequency where the system is unstable from U -> 0+ and the
+        envelope starts at 0.
+    from_zero : ndarray of bool
+    """
+    found = crossings(form.quartic)
+    lo, hi = speed_min * speed_min, speed_max * speed_max
+    with np.errstate(invalid="ignore"):
+        w = np.where((found.direction > 0.0) & (found.w >= lo) & (found.w <= hi), found.w, np.inf)
+    first = np.argmin(w, axis=0)[None]
+    w = np.take_along_axis(w, first, axis=0)[0]
+    omega2 = np.take_along_axis(found.omega2, first, axis=0)[0]
+    flutter = np.isfinite(w)
+    speed, omega = np.where(flutter, np.sqrt(np.where(flutter, w, 0.0)), np.nan), np.where(flutter, np.sqrt(omega2), np.nan)
+    from_zero = unstable_from_zero(form.quartic) & (np.asarray(speed_min) == 0.0)
+    if np.any(from_zero):
+        speed, omega = np.where(from_zero, 0.0, speed), np.array(omega, copy=True)
+        omega[from_zero] = growing_mode_at_rest(form.mass[from_zero], form.damping[from_zero], form.stiffness[from_zero])
+    return speed, omega, from_zero
+
+
+def _form_matrices(form: SecondOrderForm):
+    if form.mass.shape != (2, 2):
+        raise ValueError("the Routh-Hurwitz boundary is implemented for 2-DOF systems")
+    return form.mass, form.damping, form.stiffness, form.aero_stiffness
+
+
+def _checked(form: SecondOrderForm) -> Normalised:
+    scaled = normalised(*_form_matrices(form))
+    if not all(np.isfinite(p) for p in boundary_quadratic(scaled.quartic)):
+        raise InputError("the flutter boundary polynomial overflows: the section's numbers are out of floating-point range")
+    return scaled
+
+
+def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, speed_max: float = math.inf):
+    """Exact first destabilising flutter speed U [m/s] and frequency [rad/s] of a 2-DOF system.
+
+    :func:`first_flutter` for one design: the smallest crossing in [speed_min, speed_max] at
+    which a branch destabilises, with a positive neutral frequency. Returns ``(0.0, omega)`` when
+    the system is unstable from U -> 0+ and ``speed_min == 0`` (omega the growing mode's still-air
+    frequency), and ``None`` if there is no flutter in the range.
+    """
+    scaled = _checked(form)
+    speed, omega, _ = first_flutter(scaled, speed_min / scaled.speed_unit, speed_max / scaled.speed_unit)
+    if np.isnan(speed):
+        return None
+    return float(speed * scaled.speed_unit), float(omega * scaled.frequency_unit)
+
+
+def flutter_crossings_2dof(form: SecondOrderForm) -> list[tuple[float, float, int]]:
+    """Every flutter crossing (U [m/s], omega [rad/s], direction) of a 2-DOF system, ascending in U.
+
+    Direction as in :class:`Crossings`; touching points (direction 0) are included.
+    """
+    scaled = _checked(form)
+    found = crossings(scaled.quartic)
+    out = [(math.sqrt(w) * float(scaled.speed_unit), math.sqrt(o) * float(scaled.frequency_unit), int(d))
+           for w, o, d in zip(found.w, found.omega2, found.direction) if np.isfinite(w)]
+    return sorted(out)
+
+
+def hurwitz_quadratic(form: SecondOrderForm) -> tuple[tuple[float, float, float], bool]:
+    """Coefficients (p0, p1, p2) of P(W) in physical units (W [m^2/s^2]), and whether the quartic is even."""
+    q = quartic(*_form_matrices(form))
+    return tuple(float(p) for p in boundary_quadratic(q)), bool(q.even)
