@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 from wingflutter.core.validate import InputError
-from wingflutter.campaign.batch import closest_relative_separation, coefficients, section_matrices, solve_batch
+from wingflutter.campaign.batch import closest_relative_separation, section_matrices, solve_batch
 from wingflutter.campaign.runner import compute_chunk
 from wingflutter.campaign.sweep_def import sweep_from_dict
 from wingflutter.io.case import case_from_dict
+from wingflutter.numerics.hurwitz import quartic
 
 RTOL = 1e-9
 BASE = {
@@ -50,7 +51,14 @@ def _reference(definition, i):
     else:
         status = "no flutter in envelope" if r.flutter_speed is None else "flutter"
     near_zero = tuple(c.frequency / (2 * math.pi) for c in r.crossings if c.kind == "flutter" and c.speed < 1e-3)
-    return r.flutter_speed, r.flutter_frequency_hz, r.mechanism, div, status, near_zero
+    frequency = r.flutter_frequency_hz
+    lo = case.flow.grid.speed_min
+    if lo > 0.0 and r.flutter_speed == lo:
+        # Unstable from the start of the envelope: the frequency of the growing mode there, the
+        # root of A(speed_min) with the largest real part (eigenvalues, independent of the sweep).
+        lam = np.linalg.eigvals(case.aero.system(case.structure, case.flow.density).matrix(lo))
+        frequency = abs(lam[np.argmax(lam.real)].imag) / (2 * math.pi)
+    return r.flutter_speed, frequency, r.mechanism, div, status, near_zero
 
 
 def _close(value, expected, rtol=RTOL):
@@ -126,7 +134,7 @@ def test_separation_is_two_over_the_frequency_mean_at_zero_speed():
     mats = section_matrices(semichord=1.0, mass_per_span=m, pitch_inertia=i_a, elastic_axis=-0.3, cg_offset=0.2,
                             plunge_stiffness=kh, pitch_stiffness=ka, density=1.2, lift_slope=2 * math.pi,
                             model="quasi-steady")
-    c = coefficients(*(tuple(np.atleast_1d(x) for x in part) for part in mats))
+    c = quartic(*mats)
     rel = closest_relative_separation(c, np.array([0.0]), np.array([1e-6]))[0]
     s_a = m * 1.0 * 0.2
     w2 = np.linalg.eigvals(np.linalg.solve([[m, s_a], [s_a, i_a]], np.diag([kh, ka])))

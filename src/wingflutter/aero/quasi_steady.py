@@ -82,7 +82,7 @@ def circulatory_matrices(semichord, elastic_axis, density, lift_slope=TWO_PI):
         :math:`C_c = C_{L\\alpha}\\rho b [[1, b(1/2-a)], [-b(a+1/2), -b^2(a+1/2)(1/2-a)]]`,
         :math:`K_c = C_{L\\alpha}\\rho b [[0, 1], [0, -b(a+1/2)]]`.
     """
-    b, a, rho, cla = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (semichord, elastic_axis, density, lift_slope)))
+    b, a, rho, cla = np.broadcast_arrays(*_numeric(semichord, elastic_axis, density, lift_slope))
     q = cla * rho * b
     arm = b * (a + 0.5)
     lever = b * (0.5 - a)
@@ -101,12 +101,47 @@ def apparent_mass_matrices(semichord, elastic_axis, density):
         :math:`M_{nc} = \\pi\\rho b^2 [[1, -ba], [-ba, b^2(1/8 + a^2)]]` and
         :math:`C_{nc} = \\pi\\rho b^2 [[0, 1], [0, b(1/2 - a)]]` (multiplies :math:`U\\dot q`).
     """
-    b, a, rho = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (semichord, elastic_axis, density)))
+    b, a, rho = np.broadcast_arrays(*_numeric(semichord, elastic_axis, density))
     q = (math.pi * rho * b**2)[..., None, None]
     zero = np.zeros_like(b)
     mass = q * _mat(np.ones_like(b), -b * a, -b * a, b**2 * (0.125 + a**2))
     damping = q * _mat(zero, np.ones_like(b), zero, b * (0.5 - a))
     return mass, damping
+
+
+def load_matrices(semichord, elastic_axis, density, lift_slope=TWO_PI, *, rates: bool = True,
+                  apparent_mass: bool = False) -> SectionAeroMatrices:
+    """The aerodynamic matrices of the models of this module, broadcasting over leading axes.
+
+    Parameters
+    ----------
+    semichord, elastic_axis, density, lift_slope : array_like
+        b [m], a [-], rho [kg/m^3], C_L_alpha [1/rad] (complex values are kept, for complex-step
+        derivatives).
+    rates : bool
+        Keep the circulatory rate terms (False: ``Steady``, lift from the incidence alone).
+    apparent_mass : bool
+        Add the non-circulatory terms of :func:`apparent_mass_matrices`.
+
+    Returns
+    -------
+    SectionAeroMatrices
+        Arrays of shape (..., 2, 2).
+    """
+    damping, stiffness = circulatory_matrices(semichord, elastic_axis, density, lift_slope)
+    zero = np.zeros_like(stiffness)
+    damping = damping if rates else zero
+    mass = zero
+    if apparent_mass:
+        mass, nc_damping = apparent_mass_matrices(semichord, elastic_axis, density)
+        damping = damping + nc_damping
+    return SectionAeroMatrices(mass=mass, damping=damping, stiffness=stiffness)
+
+
+def _numeric(*values):
+    """Float arrays, or complex ones where a value is complex."""
+    arrays = [np.asarray(v) for v in values]
+    return [x.astype(np.result_type(x, float)) for x in arrays]
 
 
 def _mat(m11, m12, m21, m22) -> np.ndarray:
@@ -155,8 +190,7 @@ class Steady(_SectionMatrixModel):
         positive("lift_slope", self.lift_slope)
 
     def section_matrices(self, section, density: float) -> SectionAeroMatrices:
-        _, stiffness = circulatory_matrices(section.semichord, section.elastic_axis, density, self.lift_slope)
-        return SectionAeroMatrices(mass=np.zeros((2, 2)), damping=np.zeros((2, 2)), stiffness=stiffness)
+        return load_matrices(section.semichord, section.elastic_axis, density, self.lift_slope, rates=False)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,9 +216,5 @@ class QuasiSteady(_SectionMatrixModel):
             raise InputError(f"apparent_mass must be true or false, got {self.apparent_mass!r}")
 
     def section_matrices(self, section, density: float) -> SectionAeroMatrices:
-        damping, stiffness = circulatory_matrices(section.semichord, section.elastic_axis, density, self.lift_slope)
-        mass = np.zeros((2, 2))
-        if self.apparent_mass:
-            mass, nc_damping = apparent_mass_matrices(section.semichord, section.elastic_axis, density)
-            damping = damping + nc_damping
-        return SectionAeroMatrices(mass=mass, damping=damping, stiffness=stiffness)
+        return load_matrices(section.semichord, section.elastic_axis, density, self.lift_slope,
+                             apparent_mass=self.apparent_mass)

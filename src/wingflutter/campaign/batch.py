@@ -1,43 +1,21 @@
 """Exact flutter and divergence boundaries of many typical sections at once.
 
-For the steady and quasi-steady models the characteristic polynomial of a plunge-pitch section,
-:math:`\\det(M s^2 + U C s + K_0 + U^2 K_2) = a_4 s^4 + a_3 s^3 + a_2 s^2 + a_1 s + a_0`
-(:mod:`wingflutter.numerics.boundary`), has coefficients polynomial in U with :math:`W = U^2`
-[m^2/s^2]:
+For the steady and quasi-steady models every design is a 2-DOF second-order system
+:math:`M\\ddot q + U C\\dot q + (K + U^2 K_a)q = 0`, assembled by the same functions as the
+per-design path (:func:`section_matrices`: :func:`wingflutter.structure.section.section_mass_matrix`
+and :func:`wingflutter.aero.quasi_steady.load_matrices`), and solved by the same kernel,
+:mod:`wingflutter.numerics.hurwitz`, on arrays of designs: the scaling by powers of two, the
+characteristic quartic in s and :math:`W = U^2` [m^2/s^2], the Hurwitz quadratic P(W) with its
+cancellation care, the per-branch direction of each crossing and the instability from
+:math:`U \\to 0^+` are all that module's.
 
-.. math::
+**Envelope starting inside an unstable region** (``speed_min > 0`` and a root of the quartic in
+the right half-plane there, :func:`~wingflutter.numerics.hurwitz.unstable_at`): the flutter
+speed is reported as ``speed_min``, at the frequency of the growing mode there, the root of A(U)
+with the largest real part (:func:`~wingflutter.numerics.hurwitz.growing_mode_frequency`).
 
-    a_4 = |M|,\\; a_3 = U d_3,\\; a_2 = e_0 + W e_2,\\; a_1 = U(f_1 + W f_3),\\;
-    a_0 = g_0 + W g_2 + W^2 g_4,
-
-with :math:`d_3 = D(M, C)`, :math:`e_0 = D(M, K_0)`, :math:`e_2 = D(M, K_2) + |C|`,
-:math:`f_1 = D(C, K_0)`, :math:`f_3 = D(C, K_2)`, :math:`g_0 = |K_0|`, :math:`g_2 = D(K_0, K_2)`,
-:math:`g_4 = |K_2|` and the mixed determinant D of :mod:`wingflutter.numerics.boundary`.
-
-**Flutter, damped models.** The Hurwitz determinant
-:math:`\\Delta_3 = a_3 a_2 a_1 - a_4 a_1^2 - a_3^2 a_0 = U^2 Q(W)`, where Q is a *quadratic* in W
-(a3 is odd and of degree one in U). A pair :math:`\\pm i\\omega` sits on the imaginary axis at each
-positive root with :math:`\\omega^2 = a_1/a_3 > 0` (substitute :math:`s = i\\omega` in the quartic).
-Its direction is the sign of :math:`\\mathrm{Re}\\,d\\lambda/dU = -\\mathrm{Re}[(\\partial p/\\partial U)
-/(\\partial p/\\partial s)]` at :math:`s = i\\omega` (implicit differentiation), so each crossing is
-classified per branch as the p-method does, including crossings beyond divergence (a0 < 0).
-
-**Flutter, undamped (steady) model.** :math:`p = a_4 z^2 + a_2 z + a_0`, :math:`z = s^2`; the two
-frequencies coalesce where the discriminant :math:`a_2^2 - 4 a_4 a_0` (quadratic in W) vanishes,
-at :math:`\\omega^2 = a_2/(2 a_4)`; flutter starts where it turns negative with :math:`a_2 > 0`.
-
-**Divergence.** :math:`a_0(W) = 0`, linear in W for these models (:math:`g_4 = 0`); solved as a
-quadratic in general. The lowest positive :math:`U_D = \\sqrt{W}` [m/s] at any speed.
-
-**Instability from** :math:`U \\to 0^+` (damped models, ``speed_min == 0``): the Routh-Hurwitz
-conditions on the leading terms, :math:`d_3 > 0`, :math:`f_1 > 0`, :math:`Q(0) > 0`,
-:math:`a_0(0^+) > 0`. The p-method then reports :math:`U_F = 0` at the frequency of the branch that
-grows; here that is the structural mode with the largest first-order growth rate
-:math:`\\sigma'(0) = -\\phi^T C \\phi / (2\\phi^T M \\phi)` [1/m].
-
-**Envelope starting inside an unstable region** (``speed_min > 0``): like the p-method, the
-flutter speed is reported as ``speed_min`` at the largest branch frequency there
-(:func:`unstable_at`, :func:`largest_frequency`).
+**Divergence.** :math:`a_0(W) = d_0 + d_2 W + d_4 W^2 = |K + W K_a| = 0`; the lowest positive
+:math:`U_D = \\sqrt{W}` [m/s] at any speed.
 
 **Mechanism.** The p-method classifies with the closest approach of the two branch frequencies
 over the envelope (:mod:`wingflutter.flutter.classify`). Undamped: exact coalescence at a flutter
@@ -47,8 +25,6 @@ resolvent cubic (:func:`separation_ratio`, no eigenvalue solver); an exact frequ
 found in closed form (:func:`frequency_crossing`), and the smooth minimum on a coarse then a fine
 grid refined by a parabola (:func:`closest_relative_separation`).
 
-All quadratics are solved in closed form with the cancellation-free formula
-:math:`t = -(q_1 + \\mathrm{sign}(q_1)\\sqrt{q_1^2 - 4q_2q_0})/2`, roots :math:`t/q_2, q_0/t`.
 Every array broadcasts over one leading axis of designs; the only Python loops run over blocks
 of :data:`BLOCK` designs (sized so that the temporaries stay in cache), never over designs.
 """
@@ -60,6 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wingflutter.aero.quasi_steady import load_matrices
+from wingflutter.numerics.hurwitz import Quartic, first_flutter, growing_mode_frequency, normalised, quadratic_roots, unstable_at
+from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
+
 STATUSES = ("flutter", "no flutter in envelope", "divergence first", "invalid input")
 FLUTTER, NO_FLUTTER, DIVERGENCE_FIRST, INVALID = range(4)
 MECHANISMS = ("none", "soft", "hard", "")
@@ -69,29 +49,6 @@ MECHANISM_BLOCK = 1024
 COARSE_POINTS = 17
 FINE_POINTS = 9
 FREQUENCY_FLOOR = 1e-6
-
-
-@dataclass(frozen=True)
-class Coefficients:
-    """W-polynomial coefficients of the characteristic quartic (arrays over designs).
-
-    Built from the 2x2 matrices M (entries in kg/m, kg m/m, kg m^2/m), C (per unit U), K0 and K2
-    (per unit U^2) of :func:`section_matrices`, whose entries (11, 12, 21, 22) are kept in
-    ``mass``, ``damping`` and ``stiffness``. Only signs and ratios of the coefficients matter.
-    """
-
-    a4: np.ndarray
-    d3: np.ndarray
-    e0: np.ndarray
-    e2: np.ndarray
-    f1: np.ndarray
-    f3: np.ndarray
-    g0: np.ndarray
-    g2: np.ndarray
-    g4: np.ndarray
-    mass: tuple
-    damping: tuple
-    stiffness: tuple
 
 
 @dataclass(frozen=True)
@@ -122,14 +79,6 @@ class BatchResult:
     unstable_from_zero: np.ndarray
 
 
-def _det(x):
-    return x[0] * x[3] - x[1] * x[2]
-
-
-def _mixed(x, y):
-    return x[0] * y[3] + x[3] * y[0] - x[1] * y[2] - x[2] * y[1]
-
-
 def _numeric(value) -> np.ndarray:
     """A float array of at least one dimension; complex stays complex (complex-step derivatives)."""
     arr = np.atleast_1d(np.asarray(value))
@@ -138,150 +87,20 @@ def _numeric(value) -> np.ndarray:
 
 def section_matrices(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
                      pitch_stiffness, density, lift_slope, model, apparent_mass=False):
-    """Entries (11, 12, 21, 22) of M, C, K0, K2 for arrays of designs.
+    """(M, C, K, K_a) of arrays of designs, each of shape (n, 2, 2), for ``model`` in :data:`MODELS`.
 
-    Same matrices as :mod:`wingflutter.aero.quasi_steady` plus :class:`TypicalSection`:
-    M = structure (+ apparent mass), C = circulatory (+ non-circulatory) damping per unit U [kg/m^2],
-    K0 = diag(k_h, k_alpha) [N/m^2], K2 = circulatory stiffness per unit U^2 [kg/m^3]; arrays of
-    at least one dimension (a scalar design becomes a batch of one).
+    The assembly of :class:`~wingflutter.structure.section.TypicalSection` and of
+    :class:`~wingflutter.aero.quasi_steady.Steady` / ``QuasiSteady``: M = structure (+ apparent
+    mass), C = damping per unit U [kg/m^2], K = diag(k_h, k_alpha) [N/m^2], K_a = aerodynamic
+    stiffness per unit U^2 [kg/m^3]; a scalar design becomes a batch of one. ``apparent_mass``
+    applies to the quasi-steady model only.
     """
     b, m, i_a, a, x_a, kh, ka, rho, cla = np.broadcast_arrays(*(_numeric(v) for v in (
         semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness, density,
         lift_slope)))
-    zero = np.zeros_like(b)
-    s_a = m * b * x_a
-    q = cla * rho * b
-    arm = b * (a + 0.5)
-    lever = b * (0.5 - a)
-    mass = [m, s_a, s_a, i_a]
-    stiff = (kh, zero, zero, ka)
-    aero_stiff = (zero, q, zero, -q * arm)
-    if model == "steady":
-        damping = (zero, zero, zero, zero)
-    else:
-        damping = [q, q * lever, -q * arm, -q * arm * lever]
-        if apparent_mass:
-            qa = math.pi * rho * b * b
-            mass = [mass[0] + qa, mass[1] - qa * b * a, mass[2] - qa * b * a, mass[3] + qa * b * b * (0.125 + a * a)]
-            damping = [damping[0], damping[1] + qa, damping[2], damping[3] + qa * lever]
-    return tuple(mass), tuple(damping), stiff, aero_stiff
-
-
-def coefficients(mass, damping, stiffness, aero_stiffness) -> Coefficients:
-    """The W-polynomial coefficients of the module docstring from 2x2 entry tuples."""
-    return Coefficients(
-        a4=_det(mass), d3=_mixed(mass, damping), e0=_mixed(mass, stiffness),
-        e2=_mixed(mass, aero_stiffness) + _det(damping), f1=_mixed(damping, stiffness),
-        f3=_mixed(damping, aero_stiffness), g0=_det(stiffness), g2=_mixed(stiffness, aero_stiffness),
-        g4=_det(aero_stiffness), mass=mass, damping=damping, stiffness=stiffness,
-    )
-
-
-def quadratic_roots(q2, q1, q0):
-    """Real roots (r1, r2) of q2 x^2 + q1 x + q0, NaN where complex or absent (stable formula)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = q1 * q1 - 4.0 * q2 * q0
-        sq = np.sqrt(np.where(disc >= 0.0, disc, np.nan))
-        t = -0.5 * (q1 + np.copysign(sq, q1))
-        r1 = t / q2
-        r2 = q0 / t
-    r1 = np.where(np.isfinite(r1), r1, np.nan)
-    r2 = np.where(np.isfinite(r2), r2, np.nan)
-    return r1, r2
-
-
-def hurwitz_quadratic(c: Coefficients, undamped: bool):
-    """(q2, q1, q0) of Q(W) = Delta_3 / U^2 (damped) or of the discriminant (undamped)."""
-    if undamped:
-        return c.e2 * c.e2 - 4.0 * c.a4 * c.g4, 2.0 * c.e0 * c.e2 - 4.0 * c.a4 * c.g2, c.e0 * c.e0 - 4.0 * c.a4 * c.g0
-    q2 = c.d3 * c.e2 * c.f3 - c.a4 * c.f3 * c.f3 - c.d3 * c.d3 * c.g4
-    q1 = c.d3 * (c.e0 * c.f3 + c.e2 * c.f1) - 2.0 * c.a4 * c.f1 * c.f3 - c.d3 * c.d3 * c.g2
-    q0 = c.d3 * c.e0 * c.f1 - c.a4 * c.f1 * c.f1 - c.d3 * c.d3 * c.g0
-    return q2, q1, q0
-
-
-def _candidate(c: Coefficients, w, undamped: bool, q2, q1):
-    """(speed, omega, destabilising) of a root W of the boundary quadratic."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.sqrt(w)
-        if undamped:
-            a2 = c.e0 + w * c.e2
-            w2 = a2 / (2.0 * c.a4)
-            destab = (2.0 * q2 * w + q1 < 0.0) & (a2 > 0.0)
-        else:
-            a3 = u * c.d3
-            a1 = u * (c.f1 + w * c.f3)
-            a2 = c.e0 + w * c.e2
-            w2 = a1 / a3
-            om = np.sqrt(np.where(w2 > 0.0, w2, np.nan))
-            ps_re = a1 - 3.0 * a3 * w2
-            ps_im = 2.0 * a2 * om - 4.0 * c.a4 * om * w2
-            pu_re = 2.0 * u * c.g2 + 4.0 * u * w * c.g4 - 2.0 * u * c.e2 * w2
-            pu_im = (c.f1 + 3.0 * w * c.f3) * om - c.d3 * om * w2
-            destab = -(pu_re * ps_re + pu_im * ps_im) > 0.0
-        ok = (w > 0.0) & (w2 > 0.0) & destab
-        omega = np.sqrt(np.where(ok, w2, np.nan))
-    return np.where(ok, u, np.nan), omega
-
-
-def _from_zero(c: Coefficients, q0):
-    a0_sign = np.where(c.g0 != 0.0, c.g0, c.g2)
-    return ~((c.d3 > 0.0) & (c.f1 > 0.0) & (q0 > 0.0) & (a0_sign > 0.0))
-
-
-def unstable_at(c: Coefficients, u, undamped: bool) -> np.ndarray:
-    """True where a root of the characteristic quartic has a positive real part at speed u [m/s].
-
-    Damped: the Routh-Hurwitz conditions :math:`a_3, a_2, a_1, a_0 > 0` and :math:`\\Delta_3 > 0`
-    (with :math:`a_4 > 0`). Undamped: a root :math:`z = s^2` of :math:`a_4 z^2 + a_2 z + a_0` that is
-    complex (discriminant < 0) or positive (:math:`a_0 < 0` or :math:`a_2 < 0`).
-    """
-    w = u * u
-    a2 = c.e0 + w * c.e2
-    a0 = c.g0 + w * (c.g2 + w * c.g4)
-    if undamped:
-        return (a2 * a2 - 4.0 * c.a4 * a0 < 0.0) | (a0 < 0.0) | (a2 < 0.0)
-    q2, q1, q0 = hurwitz_quadratic(c, False)
-    stable = (u * c.d3 > 0.0) & (a2 > 0.0) & (u * (c.f1 + w * c.f3) > 0.0) & (a0 > 0.0) & (q0 + w * (q1 + w * q2) > 0.0)
-    return ~stable
-
-
-def largest_frequency(c: Coefficients, u) -> np.ndarray:
-    """max |Im lambda| [rad/s] of the characteristic roots at speed u (batched companion eigvals)."""
-    w = u * u
-    monic = [u * c.d3 / c.a4, (c.e0 + w * c.e2) / c.a4, u * (c.f1 + w * c.f3) / c.a4,
-             (c.g0 + w * (c.g2 + w * c.g4)) / c.a4]
-    comp = np.zeros(u.shape + (4, 4))
-    for j, coef in enumerate(monic):
-        comp[..., 0, j] = -coef
-    comp[..., 1, 0] = comp[..., 2, 1] = comp[..., 3, 2] = 1.0
-    return np.max(np.abs(np.linalg.eigvals(comp).imag), axis=-1)
-
-
-def _growing_mode_frequency(c: Coefficients):
-    """omega [rad/s] at U = 0 of the branch the p-method reports as unstable from U -> 0+.
-
-    The p-method's first crossing is where sigma reaches its instability threshold
-    (1e-9 |lambda|_max), at U ~ 1e-9 |lambda|_max / sigma'(0): the structural mode with the
-    largest first-order growth rate sigma'(0) gets there first.
-    """
-    m, cd = c.mass, c.damping
-    with np.errstate(invalid="ignore", divide="ignore"):
-        z1, z2 = quadratic_roots(c.a4, c.e0, c.g0)
-        omegas, rates = [], []
-        for z in (z1, z2):
-            w2 = -z
-            # (K0 - w^2 M) phi = 0 with K0 diagonal: phi = [w^2 M12, k_h - w^2 M11].
-            p1 = w2 * m[1]
-            p2 = c.stiffness[0] - w2 * m[0]
-            num = p1 * (cd[0] * p1 + cd[1] * p2) + p2 * (cd[2] * p1 + cd[3] * p2)
-            den = p1 * (m[0] * p1 + m[1] * p2) + p2 * (m[2] * p1 + m[3] * p2)
-            omegas.append(np.sqrt(np.where(w2 > 0.0, w2, np.nan)))
-            rates.append(np.where(np.isfinite(num / den) & (w2 > 0.0), -num / (2.0 * den), -np.inf))
-        om = np.stack(omegas)
-        rate = np.stack(rates)
-        fastest = np.take_along_axis(om, np.argmax(rate, axis=0)[None], axis=0)[0]
-    return fastest
+    quasi = model == "quasi-steady"
+    aero = load_matrices(b, a, rho, cla, rates=quasi, apparent_mass=quasi and apparent_mass)
+    return section_mass_matrix(m, i_a, b, x_a) + aero.mass, aero.damping, section_stiffness_matrix(kh, ka), aero.stiffness
 
 
 def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness,
@@ -338,49 +157,34 @@ RESULT_DTYPES = {"flutter_speed": float, "flutter_frequency": float, "divergence
 
 
 def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, apparent_mass, mechanism) -> dict:
-    mass, damping, stiff, aero_stiff = section_matrices(
+    # Everything below runs in the power-of-two units of the kernel (exact): speeds u = U / unit.
+    form = normalised(*section_matrices(
         semichord=b, mass_per_span=m, pitch_inertia=i_a, elastic_axis=a, cg_offset=x_a, plunge_stiffness=kh,
-        pitch_stiffness=ka, density=rho, lift_slope=cla, model=model, apparent_mass=apparent_mass)
-    c = coefficients(mass, damping, stiff, aero_stiff)
-    undamped = model == "steady"
-    n = c.a4.shape
-    q2, q1, q0 = hurwitz_quadratic(c, undamped)
-    r1, r2 = quadratic_roots(q2, q1, q0)
-    speed = np.full(n, np.nan)
-    omega = np.full(n, np.nan)
-    for w in (r1, r2):
-        u, om = _candidate(c, w, undamped, q2, q1)
-        with np.errstate(invalid="ignore"):
-            take = (u >= lo) & (u <= hi) & ~(u >= speed)
-        speed = np.where(take, u, speed)
-        omega = np.where(take, om, omega)
-    from_zero = np.zeros(n, dtype=bool) if undamped else _from_zero(c, q0) & (lo == 0.0)
-    if np.any(from_zero):
-        idx = np.flatnonzero(from_zero)
-        speed[idx] = 0.0
-        omega[idx] = _growing_mode_frequency(_take(c, idx))
-    crossed = ~np.isnan(speed)
-    at_start = (lo > 0.0) & unstable_at(c, lo, undamped)
+        pitch_stiffness=ka, density=rho, lift_slope=cla, model=model, apparent_mass=apparent_mass))
+    q, unit = form.quartic, form.speed_unit
+    lo, hi = lo / unit, hi / unit
+    speed, omega, from_zero = first_flutter(form, lo, hi)
+    crossed = ~np.isnan(speed) & ~from_zero
+    at_start = (lo > 0.0) & unstable_at(q, lo)
     if np.any(at_start):
-        idx = np.flatnonzero(at_start)
-        speed[idx] = lo[idx]
-        omega[idx] = largest_frequency(_take(c, idx), lo[idx])
-    divergence = _divergence(c)
+        speed[at_start] = lo[at_start]
+        omega[at_start] = growing_mode_frequency(form.mass[at_start], form.damping[at_start], form.stiffness[at_start],
+                                                 form.aero_stiffness[at_start], lo[at_start])
     has_flutter = ~np.isnan(speed)
-    mech = np.zeros(n, dtype=np.int8)
+    mech = np.zeros(speed.shape, dtype=np.int8)
     if mechanism and np.any(has_flutter):
-        if undamped:
-            # The frequencies coalesce exactly at an undamped flutter crossing.
+        if model == "steady":
+            # Without damping the frequencies coalesce exactly at a flutter crossing.
             mech[crossed] = 2
             has_flutter = has_flutter & ~crossed
-        if np.any(has_flutter):
-            flutter = np.flatnonzero(has_flutter)
-            for start in range(0, flutter.size, MECHANISM_BLOCK):
-                idx = flutter[start:start + MECHANISM_BLOCK]
-                rel = closest_relative_separation(_take(c, idx), lo[idx], hi[idx])
-                mech[idx] = np.where(rel <= tol[idx], 2, 1)
-    return {"flutter_speed": speed, "flutter_frequency": omega, "divergence_speed": divergence, "mechanism": mech,
-            "status": status_codes(speed, divergence, hi), "unstable_from_zero": from_zero}
+        flutter = np.flatnonzero(has_flutter)
+        for start in range(0, flutter.size, MECHANISM_BLOCK):
+            idx = flutter[start:start + MECHANISM_BLOCK]
+            rel = closest_relative_separation(q.take(idx), lo[idx], hi[idx])
+            mech[idx] = np.where(rel <= tol[idx], 2, 1)
+    speed, divergence, hi = speed * unit, _divergence(q) * unit, hi * unit
+    return {"flutter_speed": speed, "flutter_frequency": omega * form.frequency_unit, "divergence_speed": divergence,
+            "mechanism": mech, "status": status_codes(speed, divergence, hi), "unstable_from_zero": from_zero}
 
 
 def status_codes(flutter_speed, divergence_speed, speed_max) -> np.ndarray:
@@ -393,25 +197,14 @@ def status_codes(flutter_speed, divergence_speed, speed_max) -> np.ndarray:
     return np.where(div_first, DIVERGENCE_FIRST, np.where(np.isnan(flutter_speed), NO_FLUTTER, FLUTTER)).astype(np.int8)
 
 
-def _divergence(c: Coefficients):
-    r1, r2 = quadratic_roots(c.g4, c.g2, c.g0)
+def _divergence(q: Quartic):
+    """Lowest positive root U of a0(U^2) = 0, NaN where there is none."""
+    roots, _ = quadratic_roots(q.d0, q.d2, q.d4)
     with np.errstate(invalid="ignore"):
-        u1 = np.sqrt(np.where(r1 > 0.0, r1, np.nan))
-        u2 = np.sqrt(np.where(r2 > 0.0, r2, np.nan))
-    return np.fmin(u1, u2)
+        return np.sqrt(np.fmin(*np.where(roots > 0.0, roots, np.nan)))
 
 
-def _take(c: Coefficients, idx) -> Coefficients:
-    def pick(x):
-        return np.broadcast_to(x, c.a4.shape)[idx]
-
-    out = Coefficients(**{k: pick(getattr(c, k)) for k in ("a4", "d3", "e0", "e2", "f1", "f3", "g0", "g2", "g4")},
-                       mass=tuple(pick(x) for x in c.mass), damping=tuple(pick(x) for x in c.damping),
-                       stiffness=tuple(pick(x) for x in c.stiffness))
-    return out
-
-
-def separation_ratio(c: Coefficients, u):
+def separation_ratio(c: Quartic, u):
     """g = (omega_1 - omega_2)^2 / (omega_1 + omega_2)^2 at speeds u [m/s] (shape (n, k)).
 
     For the monic quartic shifted to :math:`y^4 + P y^2 + Q y + R` (:math:`s = y - A/4`), the
@@ -429,13 +222,13 @@ def separation_ratio(c: Coefficients, u):
         return _separation_ratio(c, u)
 
 
-def _separation_ratio(c: Coefficients, u):
+def _separation_ratio(c: Quartic, u):
     w = u * u
     a4 = c.a4[:, None]
-    big_a = u * c.d3[:, None] / a4
-    big_b = (c.e0[:, None] + w * c.e2[:, None]) / a4
-    big_c = u * (c.f1[:, None] + w * c.f3[:, None]) / a4
-    big_d = (c.g0[:, None] + w * (c.g2[:, None] + w * c.g4[:, None])) / a4
+    big_a = u * c.a3[:, None] / a4
+    big_b = (c.b0[:, None] + w * c.b2[:, None]) / a4
+    big_c = u * (c.c1[:, None] + w * c.c3[:, None]) / a4
+    big_d = (c.d0[:, None] + w * (c.d2[:, None] + w * c.d4[:, None])) / a4
     a2 = big_a * big_a
     p_ = big_b - 0.375 * a2
     q_ = big_c - 0.5 * big_a * big_b + 0.125 * a2 * big_a
@@ -457,7 +250,7 @@ def _separation_ratio(c: Coefficients, u):
     return np.where(ok, np.maximum(g, 0.0), np.inf)
 
 
-def frequency_crossing(c: Coefficients, lo, hi):
+def frequency_crossing(c: Quartic, lo, hi):
     """Speed [m/s] in [lo, hi] where the two branch frequencies are exactly equal, else NaN.
 
     The product of the resolvent roots is :math:`Q^2`, so :math:`\\omega_1 = \\omega_2` needs
@@ -466,12 +259,12 @@ def frequency_crossing(c: Coefficients, lo, hi):
     when its roots :math:`y^2` are complex: :math:`P^2 - 4R < 0`.
     """
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        al = c.d3 / c.a4
-        b0, b2 = c.e0 / c.a4, c.e2 / c.a4
-        g1, g3 = c.f1 / c.a4, c.f3 / c.a4
+        al = c.a3 / c.a4
+        b0, b2 = c.b0 / c.a4, c.b2 / c.a4
+        g1, g3 = c.c1 / c.a4, c.c3 / c.a4
         w = -(g1 - 0.5 * al * b0) / (g3 - 0.5 * al * b2 + 0.125 * al * al * al)
         p_ = b0 + b2 * w - 0.375 * al * al * w
-        d = (c.g0 + w * (c.g2 + w * c.g4)) / c.a4
+        d = (c.d0 + w * (c.d2 + w * c.d4)) / c.a4
         r_ = (d - 0.25 * al * w * (g1 + g3 * w) + 0.0625 * al * al * w * (b0 + b2 * w)
               - 0.01171875 * al * al * al * al * w * w)
         u = np.sqrt(np.where(w >= 0.0, w, np.nan))
@@ -479,7 +272,7 @@ def frequency_crossing(c: Coefficients, lo, hi):
     return np.where(found, u, np.nan), u
 
 
-def _refined_minimum(c: Coefficients, a, b):
+def _refined_minimum(c: Quartic, a, b):
     """Minimum of g on FINE_POINTS speeds in [a, b], refined by a parabola at an interior minimum."""
     rows = np.arange(a.size)
     uf = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, FINE_POINTS)
@@ -497,7 +290,7 @@ def _refined_minimum(c: Coefficients, a, b):
     return np.where(refine, np.fmin(best, np.maximum(vertex, 0.0)), best)
 
 
-def closest_relative_separation(c: Coefficients, lo, hi) -> np.ndarray:
+def closest_relative_separation(c: Quartic, lo, hi) -> np.ndarray:
     """min over [lo, hi] of |omega_1 - omega_2| / mean(omega_1, omega_2) per design [-].
 
     Exactly 0 where the frequencies cross (:func:`frequency_crossing`). Otherwise the smooth

@@ -1,7 +1,7 @@
 """Sensitivities of the exact flutter and divergence speeds to any case key, at one design.
 
 The flutter speed is a root :math:`W_F = U_F^2` of the boundary quadratic :math:`Q(W; p)` of
-:mod:`wingflutter.campaign.batch` (the Hurwitz determinant over :math:`U^2`, or the discriminant
+:mod:`wingflutter.numerics.hurwitz` (the Hurwitz determinant over :math:`U^2`, or the discriminant
 for the steady model). Implicit differentiation of :math:`Q(W_F(p); p) = 0` gives
 
 .. math::
@@ -9,7 +9,7 @@ for the steady model). Implicit differentiation of :math:`Q(W_F(p); p) = 0` give
     \\frac{dU_F}{dp} = -\\frac{1}{2 U_F}\\,\\frac{\\partial Q/\\partial p}{\\partial Q/\\partial W},
     \\qquad \\frac{\\partial Q}{\\partial W} = 2 q_2 W_F + q_1,
 
-and likewise for divergence with :math:`a_0(W) = g_0 + g_2 W + g_4 W^2`. The partial derivative
+and likewise for divergence with :math:`a_0(W) = d_0 + d_2 W + d_4 W^2`. The partial derivative
 :math:`\\partial Q/\\partial p` is taken by complex step, :math:`\\mathrm{Im}\\,Q(W_F; p + ih)/h`
 with :math:`h = 10^{-30} |p|` (Squire & Trapp, SIAM Rev. 40, 1998): exact to round-off, with no
 subtractive cancellation. Units: [m/s] per unit of the key (``section.mass_ratio`` [-],
@@ -23,9 +23,10 @@ import math
 import numpy as np
 
 from wingflutter.core.validate import InputError
-from wingflutter.campaign.batch import coefficients, hurwitz_quadratic, section_matrices, solve_batch
+from wingflutter.campaign.batch import section_matrices, solve_batch
 from wingflutter.campaign.sweep_def import SWEEPABLE, design_tables
 from wingflutter.io.case import case_from_dict
+from wingflutter.numerics.hurwitz import boundary_quadratic, quartic
 
 STEP = 1e-30
 
@@ -87,18 +88,17 @@ def _derivative(tables: dict, key: str, which: str) -> float:
         raise InputError(f"d({which} speed)/d({key}): the design has no {which} speed at which to differentiate"
                          + (" (unstable from U -> 0+)" if speed == 0.0 else ""))
     w = speed * speed
-    nominal = coefficients(*section_matrices(**dimensional_inputs(tables), model=model, apparent_mass=apparent_mass))
+    nominal = quartic(*section_matrices(**dimensional_inputs(tables), model=model, apparent_mass=apparent_mass))
     complex_tables, h = _perturbed(tables, key)
-    shifted = coefficients(*section_matrices(**dimensional_inputs(complex_tables), model=model, apparent_mass=apparent_mass))
+    shifted = quartic(*section_matrices(**dimensional_inputs(complex_tables), model=model, apparent_mass=apparent_mass))
     if which == "flutter":
-        undamped = model == "steady"
-        q2, q1, _ = hurwitz_quadratic(nominal, undamped)
-        s2, s1, s0 = hurwitz_quadratic(shifted, undamped)
+        _, q1, q2 = boundary_quadratic(nominal)
+        s0, s1, s2 = boundary_quadratic(shifted)
         d_param = (s0 + w * (s1 + w * s2)).imag / h
         d_w = 2.0 * q2 * w + q1
     else:
-        d_param = (shifted.g0 + w * (shifted.g2 + w * shifted.g4)).imag / h
-        d_w = nominal.g2 + 2.0 * w * nominal.g4
+        d_param = (shifted.d0 + w * (shifted.d2 + w * shifted.d4)).imag / h
+        d_w = nominal.d2 + 2.0 * w * nominal.d4
     return float(np.real(-d_param / d_w / (2.0 * speed))[0])
 
 

@@ -315,13 +315,13 @@ def growing_mode_at_rest(mass, damping, stiffness) -> np.ndarray:
     return np.sqrt(np.take_along_axis(np.where(omega2 > 0.0, omega2, np.nan), fastest[None], axis=0)[0])
 
 
-def growing_mode_frequency(form: Normalised, speed) -> np.ndarray:
-    """|Im lambda| [rad/s, scaled] of the root with the largest real part at scaled ``speed``.
+def growing_mode_frequency(mass, damping, stiffness, aero_stiffness, speed) -> np.ndarray:
+    """|Im lambda| [rad/s] of the root with the largest real part at ``speed`` [m/s], per design.
 
     The eigenvalues of A(U) of :func:`~wingflutter.core.state_space.second_order_matrices`; 0 for a
     real (aperiodic) root.
     """
-    a0, a1, a2 = second_order_matrices(form.mass, form.damping, form.stiffness, form.aero_stiffness)
+    a0, a1, a2 = second_order_matrices(mass, damping, stiffness, aero_stiffness)
     u = np.asarray(speed)[..., None, None]
     lam = np.linalg.eigvals(a0 + u * a1 + u * u * a2)
     fastest = np.argmax(lam.real, axis=-1)

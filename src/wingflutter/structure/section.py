@@ -202,12 +202,11 @@ class TypicalSection:
 
     def mass_matrix(self) -> np.ndarray:
         """Structural mass matrix M [[kg/m, kg m/m], [kg m/m, kg m^2/m]]."""
-        s_a = self.static_unbalance
-        return np.array([[self.mass_per_span, s_a], [s_a, self.pitch_inertia]])
+        return section_mass_matrix(self.mass_per_span, self.pitch_inertia, self.semichord, self.cg_offset)
 
     def stiffness_matrix(self) -> np.ndarray:
         """Structural stiffness matrix K = diag(k_h, k_alpha)."""
-        return np.diag([float(self.plunge_stiffness), float(self.pitch_stiffness)])
+        return section_stiffness_matrix(self.plunge_stiffness, self.pitch_stiffness)
 
     def reference_frequency(self) -> float:
         """omega_alpha [rad/s], the scale of reduced velocity U / (b omega_alpha)."""
@@ -216,6 +215,20 @@ class TypicalSection:
     def reference_chord(self) -> float:
         """Chord used in the paper's reduced velocity U* = U / (omega_alpha c_bar) [m]."""
         return self.chord
+
+
+def section_mass_matrix(mass_per_span, pitch_inertia, semichord, cg_offset) -> np.ndarray:
+    """M of the module docstring for arrays of sections, shape (..., 2, 2), S_alpha = m b x_alpha."""
+    m, i_a, b, x_a = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (mass_per_span, pitch_inertia, semichord, cg_offset)))
+    s_a = m * b * x_a
+    return np.stack([np.stack([m, s_a], axis=-1), np.stack([s_a, i_a], axis=-1)], axis=-2)
+
+
+def section_stiffness_matrix(plunge_stiffness, pitch_stiffness) -> np.ndarray:
+    """K = diag(k_h, k_alpha) for arrays of sections, shape (..., 2, 2)."""
+    kh, ka = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (plunge_stiffness, pitch_stiffness)))
+    zero = np.zeros_like(kh)
+    return np.stack([np.stack([kh, zero], axis=-1), np.stack([zero, ka], axis=-1)], axis=-2)
 
 
 def _pitch_inertia(m: float, b: float, pitch_inertia, radius_of_gyration_squared) -> float:
