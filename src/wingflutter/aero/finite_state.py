@@ -51,7 +51,7 @@ from wingflutter.aero.peters import check_states, peters_circulation, peters_mat
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen import _FrequencyDomainModel
 from wingflutter.aero.theodorsen_function import JONES
-from wingflutter.core.state_space import PolynomialSystem
+from wingflutter.core.state_space import PolynomialSystem, second_order_matrices
 
 
 def _downwash_vectors(b: float, a: float):
@@ -77,15 +77,7 @@ def _assemble(section, mass, rate, stiffness, n_lag: int):
     Rows of ``qdd`` hold ``-M^-1 (K q + U C qdot + U^2 K_a q)`` (``mass``, ``rate``, ``stiffness``
     from :func:`_structural_rows`); the caller adds the lag-state coupling and the lag rows.
     """
-    n = 2
-    size = 2 * n + n_lag
-    a0, a1, a2 = (np.zeros((size, size)) for _ in range(3))
-    q, qd = slice(0, n), slice(n, 2 * n)
-    a0[q, qd] = np.eye(n)
-    a0[qd, q] = -np.linalg.solve(mass, section.stiffness_matrix())
-    a1[qd, qd] = -np.linalg.solve(mass, rate)
-    a2[qd, q] = -np.linalg.solve(mass, stiffness)
-    return a0, a1, a2
+    return second_order_matrices(mass, rate, section.stiffness_matrix(), stiffness, lag_states=n_lag)
 
 
 class _FiniteStateModel(_FrequencyDomainModel):

@@ -59,7 +59,7 @@ from wingflutter.aero.peters import check_states, peters_circulation, peters_mat
 from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen_function import JONES, theodorsen
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
-from wingflutter.core.state_space import PolynomialSystem, second_order_system
+from wingflutter.core.state_space import PolynomialSystem, second_order_matrices, second_order_system
 from wingflutter.structure.wing import ModalMatrices, project_section_matrix
 
 TIP_LOSS_LAWS = ("none", "elliptic")
@@ -427,15 +427,11 @@ class StripJones(_GroupedStripModel):
         lag = JONES.lag_state_matrices()
         beta, gain, phi0 = -np.diag(lag.state), lag.output, lag.feedthrough
         n, groups, poles = s.modal.n_dof, b_g.size, beta.size
-        size = 2 * n + n * groups * poles
-        a0, a1, a2 = (np.zeros((size, size)) for _ in range(3))
         mass = s.modal.mass + s.apparent_mass
+        a0, a1, a2 = second_order_matrices(mass, s.noncirculatory_damping + phi0 * circ_d.sum(axis=0), s.modal.stiffness,
+                                           phi0 * circ_k.sum(axis=0), lag_states=n * groups * poles)
         minv = np.linalg.inv(mass)
         q, qd = slice(0, n), slice(n, 2 * n)
-        a0[q, qd] = np.eye(n)
-        a0[qd, q] = -minv @ s.modal.stiffness
-        a1[qd, qd] = -minv @ (s.noncirculatory_damping + phi0 * circ_d.sum(axis=0))
-        a2[qd, q] = -minv @ (phi0 * circ_k.sum(axis=0))
         for g in range(groups):
             for i in range(poles):
                 start = 2 * n + n * (g * poles + i)
@@ -503,14 +499,11 @@ ho b_j e_j)\lambda_j^T`:
         a_inv = np.linalg.inv(big_a)
         gain = a_inv @ c_p
         n, groups, big_n = s.modal.n_dof, b_g.size, self.states
-        size = 2 * n + n * groups * big_n
-        a0, a1, a2 = (np.zeros((size, size)) for _ in range(3))
-        minv = np.linalg.inv(s.modal.mass + s.apparent_mass)
-        q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, size)
-        a0[q, qd] = np.eye(n)
-        a0[qd, q] = -minv @ s.modal.stiffness
-        a1[qd, qd] = -minv @ (s.noncirculatory_damping + circ_d.sum(axis=0))
-        a2[qd, q] = -minv @ circ_k.sum(axis=0)
+        mass = s.modal.mass + s.apparent_mass
+        a0, a1, a2 = second_order_matrices(mass, s.noncirculatory_damping + circ_d.sum(axis=0), s.modal.stiffness,
+                                           circ_k.sum(axis=0), lag_states=n * groups * big_n)
+        minv = np.linalg.inv(mass)
+        q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, a0.shape[0])
         # State (g, k, m) at 2n + (g n + k) N + m: inflow m of coordinate k's projection in group g.
         a1[qd, z] = 0.5 * np.tile(np.kron(minv, b_p[None, :]), (1, groups))
         rows = np.concatenate([np.kron(circ_d[g], gain[:, None]) for g in range(groups)])

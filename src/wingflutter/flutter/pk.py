@@ -42,6 +42,7 @@ from wingflutter.core.validate import InputError, positive, positive_int
 from wingflutter.flutter.detection import UNSTABLE_TOL, Crossing, closest_approach
 from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
+from wingflutter.core.state_space import first_order_matrix
 from wingflutter.core.sweep import Sweep
 from wingflutter.numerics.tracking import EIGENVALUE_WEIGHT, correlation_vectors
 
@@ -91,7 +92,8 @@ def in_vacuo(fd: FrequencyDomainSystem):
         ``"mode i (dominant coordinate)"``.
     """
     n = fd.n_dof
-    a = _state_matrix(np.linalg.inv(fd.mass), fd.stiffness[None], fd.damping[None])[0]
+    minv = np.linalg.inv(fd.mass)
+    a = first_order_matrix(-minv @ fd.stiffness, -minv @ fd.damping)
     values, vectors = np.linalg.eig(a)
     keep = np.flatnonzero(values.imag > 1e-9 * max(float(np.max(np.abs(values))), 1e-300))
     if keep.size < n:
@@ -118,16 +120,6 @@ def divergence_from_static(fd: FrequencyDomainSystem) -> float | None:
     return float(np.sqrt(np.min(z))) if z.size else None
 
 
-def _state_matrix(minv, stiffness, damping):
-    """Batched A = [[0, I], [-M^-1 K, -M^-1 D]] for stacks of K and D, shape (m, 2n, 2n)."""
-    m, n = stiffness.shape[0], stiffness.shape[-1]
-    a = np.zeros((m, 2 * n, 2 * n))
-    a[:, :n, n:] = np.eye(n)
-    a[:, n:, :n] = -minv @ stiffness
-    a[:, n:, n:] = -minv @ damping
-    return a
-
-
 class _Solver:
     """Batched p-k iteration for one frequency-domain system."""
 
@@ -145,7 +137,7 @@ class _Solver:
         dyn = 0.5 * fd.density * speed * speed
         stiffness = fd.stiffness - dyn * q.real
         damping = fd.damping - (0.5 * fd.density * speed * self.b) * q.imag / k[:, None, None]
-        return np.linalg.eig(_state_matrix(self.minv, stiffness, damping))
+        return np.linalg.eig(first_order_matrix(-self.minv @ stiffness, -self.minv @ damping))
 
     def pick(self, values, vectors, ref_y, ref_lam):
         """Per mode, the root with omega > 0 whose eigenvector best matches the reference."""
