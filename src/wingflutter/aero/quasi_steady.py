@@ -44,6 +44,7 @@ import numpy as np
 
 from wingflutter.core.validate import InputError, positive
 from wingflutter.core.state_space import PolynomialSystem, second_order_system
+from wingflutter.structure.section import entry_matrix
 
 TWO_PI = 2.0 * math.pi
 
@@ -87,8 +88,8 @@ def circulatory_matrices(semichord, elastic_axis, density, lift_slope=TWO_PI):
     arm = b * (a + 0.5)
     lever = b * (0.5 - a)
     zero = np.zeros_like(b)
-    damping = q[..., None, None] * _mat(np.ones_like(b), lever, -arm, -arm * lever)
-    stiffness = q[..., None, None] * _mat(zero, np.ones_like(b), zero, -arm)
+    damping = q[..., None, None] * entry_matrix(np.ones_like(b), lever, -arm, -arm * lever)
+    stiffness = q[..., None, None] * entry_matrix(zero, np.ones_like(b), zero, -arm)
     return damping, stiffness
 
 
@@ -104,8 +105,8 @@ def apparent_mass_matrices(semichord, elastic_axis, density):
     b, a, rho = np.broadcast_arrays(*_numeric(semichord, elastic_axis, density))
     q = (math.pi * rho * b**2)[..., None, None]
     zero = np.zeros_like(b)
-    mass = q * _mat(np.ones_like(b), -b * a, -b * a, b**2 * (0.125 + a**2))
-    damping = q * _mat(zero, np.ones_like(b), zero, b * (0.5 - a))
+    mass = q * entry_matrix(np.ones_like(b), -b * a, -b * a, b**2 * (0.125 + a**2))
+    damping = q * entry_matrix(zero, np.ones_like(b), zero, b * (0.5 - a))
     return mass, damping
 
 
@@ -144,8 +145,6 @@ def _numeric(*values):
     return [x.astype(np.result_type(x, float)) for x in arrays]
 
 
-def _mat(m11, m12, m21, m22) -> np.ndarray:
-    return np.stack([np.stack([m11, m12], axis=-1), np.stack([m21, m22], axis=-1)], axis=-2)
 
 
 class _SectionMatrixModel:

@@ -165,11 +165,12 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
     lo, hi = lo / unit, hi / unit
     speed, omega, from_zero = first_flutter(form, lo, hi)
     crossed = ~np.isnan(speed) & ~from_zero
-    at_start = (lo > 0.0) & unstable_at(q, lo)
+    at_start = lo > 0.0
+    if np.any(at_start):
+        at_start[at_start] = unstable_at(q.take(at_start), lo[at_start])
     if np.any(at_start):
         speed[at_start] = lo[at_start]
-        omega[at_start] = growing_mode_frequency(form.mass[at_start], form.damping[at_start], form.stiffness[at_start],
-                                                 form.aero_stiffness[at_start], lo[at_start])
+        omega[at_start] = growing_mode_frequency(*form.matrices(at_start), lo[at_start])
     has_flutter = ~np.isnan(speed)
     mech = np.zeros(speed.shape, dtype=np.int8)
     if mechanism and np.any(has_flutter):
@@ -201,7 +202,7 @@ def _divergence(q: Quartic):
     """Lowest positive root U of a0(U^2) = 0, NaN where there is none."""
     roots, _ = quadratic_roots(q.d0, q.d2, q.d4)
     with np.errstate(invalid="ignore"):
-        return np.sqrt(np.fmin(*np.where(roots > 0.0, roots, np.nan)))
+        return np.sqrt(np.fmin(*(np.where(w > 0.0, w, np.nan) for w in roots)))
 
 
 def separation_ratio(c: Quartic, u):

@@ -70,14 +70,19 @@ from wingflutter.core.validate import InputError
 CANCELLATION = 4096 * np.finfo(float).eps
 
 
-def cancelled(*terms):
-    """Sum of ``terms`` (arrays), exactly 0 where it is only the round-off of their cancellation.
+def cancelled(plus, minus):
+    """sum(plus) - sum(minus) (arrays), exactly 0 where it is only the round-off of a cancellation.
 
     Complex terms (complex-step derivatives) have only their real part snapped: the imaginary
     part is the derivative, which a cancellation of the value does not make zero.
     """
-    total = sum(terms)
-    size = sum(np.abs(np.real(t)) for t in terms)
+    total, size = plus[0], np.abs(np.real(plus[0]))
+    for t in plus[1:]:
+        total = total + t
+        size = size + np.abs(np.real(t))
+    for t in minus:
+        total = total - t
+        size = size + np.abs(np.real(t))
     noise = np.abs(np.real(total)) <= CANCELLATION * size
     if np.iscomplexobj(total):
         return total - noise * np.real(total)
@@ -89,14 +94,21 @@ def _entries(x):
 
 
 def _det(x):
-    x11, x12, x21, x22 = _entries(x)
-    return x11 * x22, -x12 * x21
+    """|X| of entries (x11, x12, x21, x22), as the (plus, minus) terms of :func:`cancelled`."""
+    x11, x12, x21, x22 = x
+    return (x11 * x22,), (x12 * x21,)
 
 
 def _mixed(x, y):
-    x11, x12, x21, x22 = _entries(x)
-    y11, y12, y21, y22 = _entries(y)
-    return x11 * y22, x22 * y11, -x12 * y21, -x21 * y12
+    """D(X, Y) of the module docstring, as (plus, minus) terms."""
+    x11, x12, x21, x22 = x
+    y11, y12, y21, y22 = y
+    return (x11 * y22, x22 * y11), (x12 * y21, x21 * y12)
+
+
+def _sum(*parts):
+    """(plus, minus) of several (plus, minus) pairs."""
+    return tuple(t for p, _ in parts for t in p), tuple(t for _, m in parts for t in m)
 
 
 @dataclass(frozen=True)
@@ -136,10 +148,14 @@ class Quartic:
 
 def quartic(mass, damping, stiffness, aero_stiffness) -> Quartic:
     """:class:`Quartic` of ``M qdd + U C qd + (K + U^2 K_a) q = 0``, matrices of shape (..., 2, 2)."""
-    m, c, k, q = mass, damping, stiffness, aero_stiffness
+    return _quartic(*(_entries(np.asarray(x)) for x in (mass, damping, stiffness, aero_stiffness)))
+
+
+def _quartic(m, c, k, q) -> Quartic:
+    """:func:`quartic` of the four entries of each matrix."""
     return Quartic(
         a4=cancelled(*_det(m)), a3=cancelled(*_mixed(m, c)), b0=cancelled(*_mixed(m, k)),
-        b2=cancelled(*_mixed(m, q), *_det(c)), c1=cancelled(*_mixed(c, k)), c3=cancelled(*_mixed(c, q)),
+        b2=cancelled(*_sum(_mixed(m, q), _det(c))), c1=cancelled(*_mixed(c, k)), c3=cancelled(*_mixed(c, q)),
         d0=cancelled(*_det(k)), d2=cancelled(*_mixed(k, q)), d4=cancelled(*_det(q)),
     )
 
@@ -152,14 +168,22 @@ def boundary_quadratic(q: Quartic):
     """
     a4, a3, b0, b2, c1, c3, d0, d2, d4 = (q.a4, q.a3, q.b0, q.b2, q.c1, q.c3, q.d0, q.d2, q.d4)
     even = q.even
-    odd = (
-        cancelled(a3 * b0 * c1, -a4 * c1 * c1, -a3 * a3 * d0),
-        cancelled(a3 * b0 * c3, a3 * b2 * c1, -2.0 * a4 * c1 * c3, -a3 * a3 * d2),
-        cancelled(a3 * b2 * c3, -a4 * c3 * c3, -a3 * a3 * d4),
-    )
-    discriminant = (cancelled(b0 * b0, -4.0 * a4 * d0), cancelled(2.0 * b0 * b2, -4.0 * a4 * d2),
-                    cancelled(b2 * b2, -4.0 * a4 * d4))
+    # Each form only where some design needs it (a whole batch of one model needs one).
+    odd = None if np.all(even) else _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4)
+    four = 4.0 * a4
+    discriminant = None if not np.any(even) else (
+        cancelled((b0 * b0,), (four * d0,)), cancelled((2.0 * b0 * b2,), (four * d2,)), cancelled((b2 * b2,), (four * d4,)))
+    if odd is None or discriminant is None:
+        return odd or discriminant
     return tuple(np.where(even, e, o) for e, o in zip(discriminant, odd))
+
+
+def _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4):
+    """(p0, p1, p2) of Delta_3 / U^2."""
+    a33, a3b0, a3b2, a4c1, a4c3 = a3 * a3, a3 * b0, a3 * b2, a4 * c1, a4 * c3
+    return (cancelled((a3b0 * c1,), (a4c1 * c1, a33 * d0)),
+            cancelled((a3b0 * c3, a3b2 * c1), (2.0 * a4c1 * c3, a33 * d2)),
+            cancelled((a3b2 * c3,), (a4c3 * c3, a33 * d4)))
 
 
 def quadratic_roots(p0, p1, p2):
@@ -167,29 +191,28 @@ def quadratic_roots(p0, p1, p2):
 
     Returns
     -------
-    roots, slopes : ndarray, shape (2,) + the broadcast shape
+    roots, slopes : tuple of two ndarrays, each of the broadcast shape
         NaN where a root is absent (complex, or no quadratic); a double root appears once, with
         slope 0. The slope signs are exact: :math:`\\pm\\sqrt{p_1^2 - 4p_2p_0}` by construction.
     """
     p0, p1, p2 = np.broadcast_arrays(*(np.asarray(p, dtype=float) for p in (p0, p1, p2)))
     # A power-of-two scale (exact) keeps p1 * p1 finite for extreme but finite coefficients.
-    _, exponent = np.frexp(np.maximum(np.maximum(np.abs(p0), np.abs(p1)), np.abs(p2)))
-    p0, p1, p2 = (np.ldexp(p, -exponent) for p in (p0, p1, p2))
+    scale = 1.0 / _power_of_two(np.maximum(np.maximum(np.abs(p0), np.abs(p1)), np.abs(p2)))
+    p0, p1, p2 = p0 * scale, p1 * scale, p2 * scale
     with np.errstate(divide="ignore", invalid="ignore"):
-        disc = cancelled(p1 * p1, -4.0 * p2 * p0)
+        disc = cancelled((p1 * p1,), (4.0 * p2 * p0,))
         signed = np.copysign(np.sqrt(np.where(disc >= 0.0, disc, np.nan)), p1)
         t = -0.5 * (p1 + signed)
         quadratic = p2 != 0.0
         first = np.where(quadratic, t / p2, -p0 / p1)
         second = np.where(quadratic & (disc > 0.0), p0 / t, np.nan)
-        slopes = np.stack([np.where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed)])
-    roots = np.stack([first, second])
-    return np.where(np.isfinite(roots), roots, np.nan), slopes
+        slopes = (np.where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed))
+    return tuple(np.where(np.isfinite(x), x, np.nan) for x in (first, second)), slopes
 
 
 @dataclass(frozen=True)
 class Crossings:
-    """The two candidate boundary crossings of every design, each array of shape (2,) + designs.
+    """The two candidate boundary crossings of every design, each a pair of arrays over designs.
 
     Attributes
     ----------
@@ -202,25 +225,36 @@ class Crossings:
         re-stabilises, 0 where it only touches.
     """
 
-    w: np.ndarray
-    omega2: np.ndarray
-    direction: np.ndarray
+    w: tuple
+    omega2: tuple
+    direction: tuple
 
 
-def crossings(q: Quartic) -> Crossings:
-    """Every flutter crossing of the boundary of :class:`Quartic` ``q`` (module docstring)."""
-    w, slope = quadratic_roots(*boundary_quadratic(q))
+def crossings(q: Quartic, p=None) -> Crossings:
+    """Every flutter crossing of the boundary of :class:`Quartic` ``q`` (module docstring).
+
+    ``p`` is its :func:`boundary_quadratic`, if already at hand.
+    """
+    roots, slopes = quadratic_roots(*(boundary_quadratic(q) if p is None else p))
     even = q.even
-    with np.errstate(divide="ignore", invalid="ignore"):
-        omega2 = np.where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
-    direction = np.where(even, -slope, -slope * np.sign(q.a3))
-    valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
-    return Crossings(w=np.where(valid, w, np.nan), omega2=np.where(valid, omega2, np.nan), direction=direction)
+    sign = np.where(even, 1.0, np.sign(q.a3))
+    out = {"w": [], "omega2": [], "direction": []}
+    for w, slope in zip(roots, slopes):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            omega2 = np.where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
+        valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
+        out["w"].append(np.where(valid, w, np.nan))
+        out["omega2"].append(np.where(valid, omega2, np.nan))
+        out["direction"].append(-slope * sign)
+    return Crossings(**{k: tuple(v) for k, v in out.items()})
 
 
-def unstable_from_zero(q: Quartic) -> np.ndarray:
-    """True where a branch with odd terms is unstable for every small U > 0 (module docstring)."""
-    p0, p1, p2 = boundary_quadratic(q)
+def unstable_from_zero(q: Quartic, p=None) -> np.ndarray:
+    """True where a branch with odd terms is unstable for every small U > 0 (module docstring).
+
+    ``p`` is the :func:`boundary_quadratic` of ``q``, if already at hand.
+    """
+    p0, p1, p2 = boundary_quadratic(q) if p is None else p
     leading = np.where(p0 != 0.0, p0, np.where(p1 != 0.0, p1, p2))
     return ~q.even & ((q.a3 <= 0.0) | (q.c1 <= 0.0) | (leading < 0.0))
 
@@ -246,8 +280,8 @@ class Normalised:
 
     Attributes
     ----------
-    mass, damping, stiffness, aero_stiffness : ndarray (..., 2, 2)
-        The scaled matrices, entries O(1).
+    entries : tuple
+        The four entries (11, 12, 21, 22) of each scaled matrix M, C, K, K_a, entries O(1).
     frequency_unit : ndarray (...)
         [rad/s]: a scaled frequency times this is the physical omega.
     speed_unit : ndarray (...)
@@ -256,23 +290,40 @@ class Normalised:
         Of the scaled matrices.
     """
 
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    aero_stiffness: np.ndarray
+    entries: tuple
     frequency_unit: np.ndarray
     speed_unit: np.ndarray
     quartic: Quartic
 
+    def matrices(self, index=Ellipsis):
+        """The scaled (M, C, K, K_a) of the designs ``index``, each (..., 2, 2)."""
+        return tuple(_matrix([np.broadcast_to(x, np.shape(self.speed_unit))[index] for x in e]) for e in self.entries)
+
 
 def _power_of_two(x, root: int = 1):
-    """2^e with 2^(root e) within a factor 2 of x > 0 (1 where x = 0), exact to build and apply."""
-    _, exponent = np.frexp(x)
-    return np.where(x > 0.0, np.ldexp(1.0, exponent // root), 1.0)
+    """2^e with 2^(root e) within a factor 2^root of x >= 0, root 1 or 2 (1 where x is 0 or subnormal).
+
+    Read from the exponent bits of the IEEE 754 double (an order of magnitude faster than
+    ``frexp``/``ldexp``); exact to build and to apply.
+    """
+    biased = np.asarray(x, dtype=float).view(np.int64) >> 52
+    exponent = (biased - 1023) >> (root - 1)
+    return np.where(biased > 0, ((exponent + 1023) << 52).view(float), 1.0)
 
 
-def _largest(x):
-    return np.max(np.abs(np.real(x)), axis=(-2, -1))
+def _largest(entries):
+    """max |Re x_ij| over a matrix's four entries."""
+    x11, x12, x21, x22 = (np.abs(np.real(x)) for x in entries)
+    return np.maximum(np.maximum(x11, x12), np.maximum(x21, x22))
+
+
+def _scaled(entries, factors):
+    return [x * f for x, f in zip(entries, factors)]
+
+
+def _matrix(entries):
+    """(..., 2, 2) view of the four entries stored entry by entry (each contiguous)."""
+    return np.moveaxis(np.array([entries[:2], entries[2:]]), (0, 1), (-2, -1))
 
 
 def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
@@ -280,39 +331,41 @@ def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
     stiffness entry is O(1), and speed so that the damping and aerodynamic stiffness entries are
     at most O(1); all factors are powers of two, so the scaled roots are the exact roots.
     """
-    m, c, k, q = (np.asarray(x) for x in (mass, damping, stiffness, aero_stiffness))
-    diagonal = np.real(np.stack([m[..., 0, 0], m[..., 1, 1]], axis=-1))
-    d = 1.0 / _power_of_two(diagonal, 2)
-    coordinates = d[..., :, None] * d[..., None, :]
-    m, c, k, q = (x * coordinates for x in (m, c, k, q))
+    m, c, k, q = (_entries(np.asarray(x)) for x in (mass, damping, stiffness, aero_stiffness))
+    d1, d2 = 1.0 / _power_of_two(np.real(m[0]), 2), 1.0 / _power_of_two(np.real(m[3]), 2)
+    d12 = d1 * d2
+    coordinates = (d1 * d1, d12, d12, d2 * d2)
+    m, k = _scaled(m, coordinates), _scaled(k, coordinates)
     # Time in units of 1/omega: M q'' + U (C/omega) q' + (K + U^2 K_a)/omega^2 q = 0.
-    omega = _power_of_two(_largest(k), 2)[..., None, None]
-    k, q, c = k / (omega * omega), q / (omega * omega), c / omega
+    omega = _power_of_two(_largest(k), 2)
+    inverse = 1.0 / omega
+    k = _scaled(k, (inverse * inverse,) * 4)
+    c = _scaled(c, [f * inverse for f in coordinates])
+    q = _scaled(q, [f * (inverse * inverse) for f in coordinates])
     # Speed in units of 1/speed: u = U speed makes u c_n = U C/omega and u^2 q_n = U^2 K_a/omega^2.
-    speed = np.maximum(_power_of_two(_largest(c)), _power_of_two(_largest(q), 2))[..., None, None]
-    c, q = c / speed, q / (speed * speed)
-    return Normalised(mass=m, damping=c, stiffness=k, aero_stiffness=q, frequency_unit=omega[..., 0, 0],
-                      speed_unit=1.0 / speed[..., 0, 0], quartic=quartic(m, c, k, q))
+    speed = np.maximum(_power_of_two(_largest(c)), _power_of_two(_largest(q), 2))
+    slow = 1.0 / speed
+    c, q = _scaled(c, (slow,) * 4), _scaled(q, (slow * slow,) * 4)
+    return Normalised(entries=(m, c, k, q), frequency_unit=omega, speed_unit=slow, quartic=_quartic(m, c, k, q))
 
 
-def growing_mode_at_rest(mass, damping, stiffness) -> np.ndarray:
-    """omega [rad/s] at U = 0 of the in-vacuo mode whose damping grows fastest with U (module docstring)."""
-    roots, _ = quadratic_roots(cancelled(*_det(stiffness)), cancelled(*_mixed(mass, stiffness)), cancelled(*_det(mass)))
-    omega2 = -roots
-    m11, m12, m21, m22 = (x[None] for x in _entries(mass))
-    k11, k12, k21, k22 = (x[None] for x in _entries(stiffness))
-    # (K - omega^2 M) phi = 0 from whichever row of the singular matrix is the larger.
-    top = (-(k12 - omega2 * m12), k11 - omega2 * m11)
-    bottom = (k22 - omega2 * m22, -(k21 - omega2 * m21))
-    use_top = top[0] ** 2 + top[1] ** 2 >= bottom[0] ** 2 + bottom[1] ** 2
-    p1, p2 = (np.where(use_top, t, b) for t, b in zip(top, bottom))
-    c11, c12, c21, c22 = (x[None] for x in _entries(damping))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        num = p1 * (c11 * p1 + c12 * p2) + p2 * (c21 * p1 + c22 * p2)
-        den = p1 * (m11 * p1 + m12 * p2) + p2 * (m21 * p1 + m22 * p2)
-        rate = np.where((omega2 > 0.0) & np.isfinite(num / den), -num / (2.0 * den), -np.inf)
-    fastest = np.argmax(rate, axis=0)
-    return np.sqrt(np.take_along_axis(np.where(omega2 > 0.0, omega2, np.nan), fastest[None], axis=0)[0])
+def growing_mode_at_rest(q: Quartic) -> np.ndarray:
+    """omega [rad/s] at U = 0 of the in-vacuo mode whose damping grows fastest with U.
+
+    The in-vacuo roots are :math:`s^2 = z = -\\omega^2` of :math:`a_4z^2 + b_0z + d_0 = 0`; implicit
+    differentiation of the quartic at U = 0 gives each its first-order growth rate
+    :math:`\\sigma'(0) = -(a_3z + c_1)/(2(b_0 + 2a_4z))` [1/m] (the perturbation
+    :math:`-\\phi^TC\\phi/(2\\phi^TM\\phi)` of the mode shape phi, without the shape). NaN where no
+    mode oscillates.
+    """
+    (z1, z2), _ = quadratic_roots(q.d0, q.b0, q.a4)
+    rates = []
+    for z in (z1, z2):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rate = -(q.a3 * z + q.c1) / (2.0 * (q.b0 + 2.0 * q.a4 * z))
+        rates.append(np.where((z < 0.0) & ~np.isnan(rate), rate, -np.inf))
+    omega2 = np.where(rates[0] >= rates[1], -z1, -z2)
+    return np.sqrt(np.where(omega2 > 0.0, omega2, np.nan))
 
 
 def growing_mode_frequency(mass, damping, stiffness, aero_stiffness, speed) -> np.ndarray:
@@ -339,19 +392,19 @@ def first_flutter(form: Normalised, speed_min, speed_max):
         envelope starts at 0.
     from_zero : ndarray of bool
     """
-    found = crossings(form.quartic)
+    q = form.quartic
+    p = boundary_quadratic(q)
+    found = crossings(q, p)
     lo, hi = speed_min * speed_min, speed_max * speed_max
     with np.errstate(invalid="ignore"):
-        w = np.where((found.direction > 0.0) & (found.w >= lo) & (found.w <= hi), found.w, np.inf)
-    first = np.argmin(w, axis=0)[None]
-    w = np.take_along_axis(w, first, axis=0)[0]
-    omega2 = np.take_along_axis(found.omega2, first, axis=0)[0]
-    flutter = np.isfinite(w)
-    speed, omega = np.where(flutter, np.sqrt(np.where(flutter, w, 0.0)), np.nan), np.where(flutter, np.sqrt(omega2), np.nan)
-    from_zero = unstable_from_zero(form.quartic) & (np.asarray(speed_min) == 0.0)
+        w = [np.where((d > 0.0) & (x >= lo) & (x <= hi), x, np.nan) for x, d in zip(found.w, found.direction)]
+    first = np.fmin(w[0], w[1])
+    w, omega2 = first, np.where(w[0] == first, found.omega2[0], found.omega2[1])
+    with np.errstate(invalid="ignore"):
+        speed, omega = np.sqrt(w), np.sqrt(np.where(np.isnan(w), np.nan, omega2))
+    from_zero = unstable_from_zero(q, p) & (np.asarray(speed_min) == 0.0)
     if np.any(from_zero):
-        speed, omega = np.where(from_zero, 0.0, speed), np.array(omega, copy=True)
-        omega[from_zero] = growing_mode_at_rest(form.mass[from_zero], form.damping[from_zero], form.stiffness[from_zero])
+        speed, omega = np.where(from_zero, 0.0, speed), np.where(from_zero, growing_mode_at_rest(q), omega)
     return speed, omega, from_zero
 
 

@@ -221,14 +221,23 @@ def section_mass_matrix(mass_per_span, pitch_inertia, semichord, cg_offset) -> n
     """M of the module docstring for arrays of sections, shape (..., 2, 2), S_alpha = m b x_alpha."""
     m, i_a, b, x_a = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (mass_per_span, pitch_inertia, semichord, cg_offset)))
     s_a = m * b * x_a
-    return np.stack([np.stack([m, s_a], axis=-1), np.stack([s_a, i_a], axis=-1)], axis=-2)
+    return entry_matrix(m, s_a, s_a, i_a)
 
 
 def section_stiffness_matrix(plunge_stiffness, pitch_stiffness) -> np.ndarray:
     """K = diag(k_h, k_alpha) for arrays of sections, shape (..., 2, 2)."""
     kh, ka = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (plunge_stiffness, pitch_stiffness)))
     zero = np.zeros_like(kh)
-    return np.stack([np.stack([kh, zero], axis=-1), np.stack([zero, ka], axis=-1)], axis=-2)
+    return entry_matrix(kh, zero, zero, ka)
+
+
+def entry_matrix(m11, m12, m21, m22) -> np.ndarray:
+    """The (..., 2, 2) matrices of entries of equal shape, stored entry by entry.
+
+    A view of a (2, 2, ...) array: each entry of a batch of matrices is contiguous, which the
+    element-wise closed forms of :mod:`wingflutter.numerics.hurwitz` read fastest.
+    """
+    return np.moveaxis(np.array([[m11, m12], [m21, m22]]), (0, 1), (-2, -1))
 
 
 def _pitch_inertia(m: float, b: float, pitch_inertia, radius_of_gyration_squared) -> float:
