@@ -26,7 +26,7 @@ found in closed form (:func:`frequency_crossing`), and the smooth minimum on a c
 grid refined by a parabola (:func:`closest_relative_separation`).
 
 Every array broadcasts over one leading axis of designs; the only Python loops run over blocks
-of :data:`BLOCK` designs (sized so that the temporaries stay in cache), never over designs.
+of :data:`BLOCK` designs (sized against numpy's per-call overhead and the cache), never over designs.
 """
 
 from __future__ import annotations
@@ -44,7 +44,11 @@ STATUSES = ("flutter", "no flutter in envelope", "divergence first", "invalid in
 FLUTTER, NO_FLUTTER, DIVERGENCE_FIRST, INVALID = range(4)
 MECHANISMS = ("none", "soft", "hard", "")
 MODELS = ("steady", "quasi-steady")
-BLOCK = 4096
+# Designs per block: the kernel runs about 600 element-wise numpy operations per block, so blocks
+# must be large enough that the per-call overhead (microseconds) is small beside the arithmetic,
+# and small enough (a few MB of temporaries) to stay in the processor's cache; 16384 is the
+# fastest measured on this machine (benchmarks/bench_sweep.py).
+BLOCK = 16384
 MECHANISM_BLOCK = 1024
 COARSE_POINTS = 17
 FINE_POINTS = 9
@@ -142,8 +146,7 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
         lift_slope, speed_min, speed_max, coalescence_tolerance)))
     n = inputs[0].shape[0]
     out = {name: np.empty(n, dtype=dt) for name, dt in RESULT_DTYPES.items()}
-    # Blocks small enough for the temporaries to stay in cache: memory traffic, not arithmetic,
-    # bounds the speed of these element-wise operations.
+    # Blocks of BLOCK designs: see its comment.
     for start in range(0, n, BLOCK):
         block = _solve_block(*(x[start:start + BLOCK] for x in inputs), model=model, apparent_mass=apparent_mass,
                              mechanism=mechanism)
