@@ -171,3 +171,60 @@ def test_sensitivity_refuses_designs_without_flutter():
     tables = {"section": dict(BASE["section"]), "flow": {"speed_max": 10.0}}
     with pytest.raises(InputError, match="no flutter speed"):
         flutter_speed_sensitivity(tables, "section.mass_ratio")
+
+
+def _random_sections(n, seed):
+    rng = np.random.default_rng(seed)
+    mu, sigma = rng.uniform(2.0, 60.0, n), rng.uniform(0.1, 1.5, n)
+    a, x_a, r2 = rng.uniform(-0.7, 0.6, n), rng.uniform(-0.2, 0.4, n), rng.uniform(0.2, 0.4, n)
+    m = mu * math.pi * 1.0
+    inertia = r2 * m
+    return dict(semichord=1.0, mass_per_span=m, pitch_inertia=inertia, elastic_axis=a, cg_offset=x_a,
+                plunge_stiffness=m * sigma**2, pitch_stiffness=inertia, density=1.0, lift_slope=2 * math.pi)
+
+
+def test_crossing_direction_is_the_sign_change_of_the_crossing_branch():
+    """The kernel's direction (P'(W) a3 < 0, Orlando's formula) against eigenvalues of A(U) either side.
+
+    Independent check: the eigenvalue of A(U) nearest +i omega at U (1 -+ 1e-6) changes the sign of
+    its real part as the direction says, also past divergence (a0 < 0).
+    """
+    from wingflutter.core.state_space import second_order_matrices
+    from wingflutter.numerics.hurwitz import crossings, normalised
+
+    mats = section_matrices(**_random_sections(300, seed=2), model="quasi-steady", apparent_mass=True)
+    form = normalised(*mats)
+    found = crossings(form.quartic)
+    a0, a1, a2 = second_order_matrices(*mats)
+    checked = past_divergence = 0
+    for w_all, o_all, d_all in zip(found.w, found.omega2, found.direction):
+        for i in np.flatnonzero(np.isfinite(w_all)):
+            u, omega = math.sqrt(w_all[i]) * form.speed_unit[i], math.sqrt(o_all[i]) * form.frequency_unit[i]
+            growth = []
+            for x in (u * (1 - 1e-6), u * (1 + 1e-6)):
+                lam = np.linalg.eigvals(a0[i] + x * a1[i] + x * x * a2[i])
+                growth.append(lam[np.argmin(np.abs(lam - 1j * omega))].real)
+            assert np.sign(growth[1] - growth[0]) == d_all[i] and growth[0] * growth[1] < 0.0, (i, growth, d_all[i])
+            checked += 1
+            past_divergence += form.quartic.take(i).at(w_all[i] ** 0.5)[4] < 0.0
+    assert checked > 100 and past_divergence > 0
+
+
+def test_power_of_two_units_give_the_same_reduced_results_to_the_bit():
+    """Scaling b by 2^10 and omega_alpha by 2^-20 changes U_F / (b omega_alpha) not even in the last bit.
+
+    The kernel's scaling is by powers of two (exact), so the scaled problem is the same problem;
+    extreme units (b = 2^200 m, where |M| alone is 2^1200 and overflows unscaled) give the same too.
+    """
+    base = _random_sections(500, seed=4)
+    results = []
+    for b, w in [(1.0, 1.0), (2.0**10, 2.0**-20), (2.0**200, 2.0**-150)]:
+        inputs = {**base, "semichord": b, "mass_per_span": base["mass_per_span"] * b * b,
+                  "pitch_inertia": base["pitch_inertia"] * b**4, "plunge_stiffness": base["plunge_stiffness"] * b * b * w * w,
+                  "pitch_stiffness": base["pitch_stiffness"] * b**4 * w * w}
+        r = solve_batch(**inputs, speed_max=1e3 * b * w, model="quasi-steady", apparent_mass=True, mechanism=False)
+        results.append((r.flutter_speed / (b * w), r.flutter_frequency / w, r.divergence_speed / (b * w), r.status))
+    assert np.isfinite(results[0][0]).sum() > 100
+    for other in results[1:]:
+        for x, y in zip(results[0], other):
+            np.testing.assert_array_equal(x, y)
