@@ -216,11 +216,11 @@ class Crossings:
 
     Attributes
     ----------
-    w : ndarray
+    w : tuple of two ndarrays
         W = U^2 of a crossing at U > 0 with a positive neutral frequency, NaN where none.
-    omega2 : ndarray
+    omega2 : tuple of two ndarrays
         omega^2 of the neutral pair there.
-    direction : ndarray
+    direction : tuple of two ndarrays
         +1 where the crossing branch destabilises with increasing speed, -1 where it
         re-stabilises, 0 where it only touches.
     """
