@@ -202,12 +202,11 @@ class TypicalSection:
 
     def mass_matrix(self) -> np.ndarray:
         """Structural mass matrix M [[kg/m, kg m/m], [kg m/m, kg m^2/m]]."""
-        s_a = self.static_unbalance
-        return np.array([[self.mass_per_span, s_a], [s_a, self.pitch_inertia]])
+        return section_mass_matrix(self.mass_per_span, self.pitch_inertia, self.semichord, self.cg_offset)
 
     def stiffness_matrix(self) -> np.ndarray:
         """Structural stiffness matrix K = diag(k_h, k_alpha)."""
-        return np.diag([float(self.plunge_stiffness), float(self.pitch_stiffness)])
+        return section_stiffness_matrix(self.plunge_stiffness, self.pitch_stiffness)
 
     def reference_frequency(self) -> float:
         """omega_alpha [rad/s], the scale of reduced velocity U / (b omega_alpha)."""
@@ -216,6 +215,29 @@ class TypicalSection:
     def reference_chord(self) -> float:
         """Chord used in the paper's reduced velocity U* = U / (omega_alpha c_bar) [m]."""
         return self.chord
+
+
+def section_mass_matrix(mass_per_span, pitch_inertia, semichord, cg_offset) -> np.ndarray:
+    """M of the module docstring for arrays of sections, shape (..., 2, 2), S_alpha = m b x_alpha."""
+    m, i_a, b, x_a = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (mass_per_span, pitch_inertia, semichord, cg_offset)))
+    s_a = m * b * x_a
+    return entry_matrix(m, s_a, s_a, i_a)
+
+
+def section_stiffness_matrix(plunge_stiffness, pitch_stiffness) -> np.ndarray:
+    """K = diag(k_h, k_alpha) for arrays of sections, shape (..., 2, 2)."""
+    kh, ka = np.broadcast_arrays(*(np.asarray(v) * 1.0 for v in (plunge_stiffness, pitch_stiffness)))
+    zero = np.zeros_like(kh)
+    return entry_matrix(kh, zero, zero, ka)
+
+
+def entry_matrix(m11, m12, m21, m22) -> np.ndarray:
+    """The (..., 2, 2) matrices of entries of equal shape, stored entry by entry.
+
+    A view of a (2, 2, ...) array: each entry of a batch of matrices is contiguous, which the
+    element-wise closed forms of :mod:`wingflutter.numerics.hurwitz` read fastest.
+    """
+    return np.moveaxis(np.array([[m11, m12], [m21, m22]]), (0, 1), (-2, -1))
 
 
 def _pitch_inertia(m: float, b: float, pitch_inertia, radius_of_gyration_squared) -> float:
