@@ -48,7 +48,7 @@ import numpy as np
 
 from wingflutter.core.validate import positive
 from wingflutter.aero.peters import check_states, peters_circulation, peters_matrices
-from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
+from wingflutter.aero.quasi_steady import apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen import _FrequencyDomainModel
 from wingflutter.aero.theodorsen_function import JONES
 from wingflutter.core.state_space import PolynomialSystem, second_order_matrices
@@ -91,17 +91,10 @@ class _FiniteStateModel(_FrequencyDomainModel):
 class Jones(_FiniteStateModel):
     """R. T. Jones's two-lag indicial approximation of Theodorsen's theory.
 
-    Parameters
-    ----------
-    lift_slope : float
-        C_L_alpha [1/rad] of the circulatory terms, default 2 pi.
+    Parameters: ``lift_slope`` (:class:`~wingflutter.aero.quasi_steady.SectionModel`).
     """
 
-    lift_slope: float = TWO_PI
     name = "jones"
-
-    def __post_init__(self) -> None:
-        positive("lift_slope", self.lift_slope)
 
     def circulation(self, k):
         """Jones's C(k) = 1 - 0.165/(1 - 0.0455 i/k) - 0.335/(1 - 0.3 i/k) [-]."""
@@ -135,17 +128,16 @@ class Peters(_FiniteStateModel):
     states : int
         N, number of inflow states (1 to 10, default 6; accuracy table in
         :mod:`wingflutter.aero.peters`).
-    lift_slope : float
-        C_L_alpha [1/rad] of the circulatory terms, default 2 pi.
+
+    ``lift_slope`` as in :class:`~wingflutter.aero.quasi_steady.SectionModel`.
     """
 
     states: int = 6
-    lift_slope: float = TWO_PI
     name = "peters"
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         check_states(self.states)
-        positive("lift_slope", self.lift_slope)
 
     def circulation(self, k):
         """C_N(k) = 1 - (i k/2) b^T (i k A + I)^-1 c [-]."""
@@ -161,7 +153,7 @@ class Peters(_FiniteStateModel):
         solve = np.linalg.solve
         n, n_lag = 2, self.states
         a0, a1, a2 = _assemble(section, mass, rate, stiffness, n_lag)
-        q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + n_lag)
+        qd, z = slice(n, 2 * n), slice(2 * n, 2 * n + n_lag)
         a1[qd, z] = solve(mass, 0.5 * self.lift_slope * density * b * np.outer(e, b_p))
         gain = solve(big_a, c_p)
         # lambda' = A^-1 c (d^T qdd + U s^T qdot) - (U/b) A^-1 lambda, qdd from the rows above.

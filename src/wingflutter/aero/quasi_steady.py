@@ -145,12 +145,29 @@ def _numeric(*values):
     return [x.astype(np.result_type(x, float)) for x in arrays]
 
 
+@dataclass(frozen=True, kw_only=True)
+class SectionModel:
+    """Options every section aerodynamic model shares, validated on construction.
 
+    Parameters
+    ----------
+    lift_slope : float
+        C_L_alpha [1/rad] of the circulatory terms, default 2 pi (thin-aerofoil theory).
+    """
 
-class _SectionMatrixModel:
-    """Shared assembly of the memoryless (matrix) aerodynamic models."""
-
+    lift_slope: float = TWO_PI
     name = ""
+
+    def __post_init__(self) -> None:
+        positive("lift_slope", self.lift_slope)
+
+    def describe(self) -> dict:
+        """Model options for output files."""
+        return {"model": self.name, **dict(vars(self))}
+
+
+class _SectionMatrixModel(SectionModel):
+    """Shared assembly of the memoryless (matrix) aerodynamic models."""
 
     def section_matrices(self, section, density: float) -> SectionAeroMatrices:
         raise NotImplementedError
@@ -167,26 +184,15 @@ class _SectionMatrixModel:
             dof_scale=section.dof_scale(),
         )
 
-    def describe(self) -> dict:
-        """Model options for output files."""
-        return {"model": self.name, **{k: v for k, v in vars(self).items()}}
-
 
 @dataclass(frozen=True, kw_only=True)
 class Steady(_SectionMatrixModel):
     """Steady aerodynamics: lift :math:`C_{L\\alpha}\\rho U^2 b\\,\\alpha` at the quarter chord.
 
-    Parameters
-    ----------
-    lift_slope : float
-        C_L_alpha [1/rad], default 2 pi.
+    Parameters: ``lift_slope`` (:class:`SectionModel`).
     """
 
-    lift_slope: float = TWO_PI
     name = "steady"
-
-    def __post_init__(self) -> None:
-        positive("lift_slope", self.lift_slope)
 
     def section_matrices(self, section, density: float) -> SectionAeroMatrices:
         return load_matrices(section.semichord, section.elastic_axis, density, self.lift_slope, rates=False)
@@ -198,19 +204,18 @@ class QuasiSteady(_SectionMatrixModel):
 
     Parameters
     ----------
-    lift_slope : float
-        C_L_alpha [1/rad] of the circulatory terms, default 2 pi.
     apparent_mass : bool
         Keep the non-circulatory apparent-mass and pitch-rate terms (default False: the paper's
         eq. 5 taken literally, loads linear in q and qdot only).
+
+    ``lift_slope`` as in :class:`SectionModel`.
     """
 
-    lift_slope: float = TWO_PI
     apparent_mass: bool = False
     name = "quasi-steady"
 
     def __post_init__(self) -> None:
-        positive("lift_slope", self.lift_slope)
+        super().__post_init__()
         if not isinstance(self.apparent_mass, bool):
             raise InputError(f"apparent_mass must be true or false, got {self.apparent_mass!r}")
 

@@ -135,13 +135,27 @@ def _node_projection(modal: ModalMatrices, section: np.ndarray) -> np.ndarray:
     return np.einsum("q,qai,qab,qbk->qik", modal.quadrature_w, psi, section, psi)
 
 
+@dataclass(frozen=True, kw_only=True)
 class _StripModel:
-    """Shared options and assembly of the strip-theory models."""
+    """Shared options and assembly of the strip-theory models.
 
+    Parameters
+    ----------
+    lift_slope : float
+        Section lift slope a_0 [1/rad] of the circulatory terms, default 2 pi.
+    finite_span : bool
+        Helmbold lift-slope correction for the wing's aspect ratio (default False).
+    tip_loss : str
+        ``"none"`` (default) or ``"elliptic"`` (see the module notes).
+    """
+
+    lift_slope: float = TWO_PI
+    finite_span: bool = False
+    tip_loss: str = "none"
     name = ""
-    lift_slope: float
-    finite_span: bool
-    tip_loss: str
+
+    def __post_init__(self) -> None:
+        self._check_options()
 
     def _check_options(self) -> None:
         positive("lift_slope", self.lift_slope)
@@ -211,24 +225,17 @@ class StripQuasiSteady(_StripModel):
 
     Parameters
     ----------
-    lift_slope : float
-        Section lift slope a_0 [1/rad], default 2 pi.
     apparent_mass : bool
         Keep the non-circulatory terms (default False, as :class:`~wingflutter.aero.quasi_steady.QuasiSteady`).
-    finite_span : bool
-        Helmbold lift-slope correction for the wing's aspect ratio (default False).
-    tip_loss : str
-        ``"none"`` (default) or ``"elliptic"`` (see the module notes).
+
+    ``lift_slope``, ``finite_span`` and ``tip_loss`` as in the strip-model base.
     """
 
-    lift_slope: float = TWO_PI
     apparent_mass: bool = False
-    finite_span: bool = False
-    tip_loss: str = "none"
     name = "strip quasi-steady"
 
     def __post_init__(self) -> None:
-        self._check_options()
+        super().__post_init__()
         if not isinstance(self.apparent_mass, bool):
             raise InputError(f"apparent_mass must be true or false, got {self.apparent_mass!r}")
 
@@ -278,23 +285,10 @@ class StripSteady(StripQuasiSteady):
 class StripTheodorsen(_StripModel):
     """Theodorsen strip theory with C(k) at the local reduced frequency k b(y)/b_ref.
 
-    Parameters
-    ----------
-    lift_slope : float
-        Section lift slope a_0 [1/rad] of the circulatory terms, default 2 pi.
-    finite_span : bool
-        Helmbold lift-slope correction (default False).
-    tip_loss : str
-        ``"none"`` (default) or ``"elliptic"``.
+    Parameters: ``lift_slope``, ``finite_span`` and ``tip_loss`` as in the strip-model base.
     """
 
-    lift_slope: float = TWO_PI
-    finite_span: bool = False
-    tip_loss: str = "none"
     name = "strip theodorsen"
-
-    def __post_init__(self) -> None:
-        self._check_options()
 
     def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
         """:class:`~wingflutter.core.frequency_domain.FrequencyDomainSystem` with the module's Q(k)."""
@@ -344,9 +338,6 @@ def semichord_groups(semichord: np.ndarray, b_ref: float, max_groups: int) -> tu
 class _GroupedStripModel(_StripModel):
     """Finite-state strip models: one set of lag states per group of equal semichord."""
 
-    lift_slope: float = TWO_PI
-    finite_span: bool = False
-    tip_loss: str = "none"
     semichord_groups: int = 8
 
     def _check_options(self) -> None:
@@ -403,20 +394,13 @@ class StripJones(_GroupedStripModel):
 
     Parameters
     ----------
-    lift_slope : float
-        Section lift slope a_0 [1/rad], default 2 pi.
-    finite_span : bool
-        Helmbold lift-slope correction (default False).
-    tip_loss : str
-        ``"none"`` (default) or ``"elliptic"``.
     semichord_groups : int
         Largest number of lag-pole groups (default 8).
+
+    ``lift_slope``, ``finite_span`` and ``tip_loss`` as in the strip-model base.
     """
 
     name = "strip jones"
-
-    def __post_init__(self) -> None:
-        self._check_options()
 
     def _section_circulation(self, k):
         return JONES.circulation(k)
@@ -472,21 +456,17 @@ ho b_j e_j)\lambda_j^T`:
     ----------
     states : int
         N, inflow states per strip (1 to 10, default 6).
-    lift_slope : float
-        Section lift slope a_0 [1/rad], default 2 pi.
-    finite_span : bool
-        Helmbold lift-slope correction (default False).
-    tip_loss : str
-        ``"none"`` (default) or ``"elliptic"``.
     semichord_groups : int
         Largest number of inflow groups (default 8).
+
+    ``lift_slope``, ``finite_span`` and ``tip_loss`` as in the strip-model base.
     """
 
     states: int = 6
     name = "strip peters"
 
     def __post_init__(self) -> None:
-        self._check_options()
+        super().__post_init__()
         check_states(self.states)
 
     def _section_circulation(self, k):
@@ -503,7 +483,7 @@ ho b_j e_j)\lambda_j^T`:
         a0, a1, a2 = second_order_matrices(mass, s.noncirculatory_damping + circ_d.sum(axis=0), s.modal.stiffness,
                                            circ_k.sum(axis=0), lag_states=n * groups * big_n)
         minv = np.linalg.inv(mass)
-        q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, a0.shape[0])
+        qd, z = slice(n, 2 * n), slice(2 * n, a0.shape[0])
         # State (g, k, m) at 2n + (g n + k) N + m: inflow m of coordinate k's projection in group g.
         a1[qd, z] = 0.5 * np.tile(np.kron(minv, b_p[None, :]), (1, groups))
         rows = np.concatenate([np.kron(circ_d[g], gain[:, None]) for g in range(groups)])

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter.core.validate import InputError, positive
-from wingflutter.aero.quasi_steady import TWO_PI, apparent_mass_matrices, circulatory_matrices
+from wingflutter.aero.quasi_steady import TWO_PI, SectionModel, apparent_mass_matrices, circulatory_matrices
 from wingflutter.aero.theodorsen_function import theodorsen
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 
@@ -111,10 +111,8 @@ def section_frequency_domain(section, density: float, circulation, lift_slope: f
     )
 
 
-class _FrequencyDomainModel:
+class _FrequencyDomainModel(SectionModel):
     """Shared parts of the models that define a circulation function C(k)."""
-
-    name = ""
 
     def circulation(self, k):
         raise NotImplementedError
@@ -123,10 +121,6 @@ class _FrequencyDomainModel:
         """Frequency-domain system ``F = 0.5 rho U^2 Q(k) q`` of ``section`` in air of ``density`` [kg/m^3]."""
         positive("density", density)
         return section_frequency_domain(section, density, self.circulation, self.lift_slope)
-
-    def describe(self) -> dict:
-        """Model options for output files."""
-        return {"model": self.name, **dict(vars(self))}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,17 +131,10 @@ class Theodorsen(_FrequencyDomainModel):
     has no finite state-space form: it is solved with the p-k or the k method, never the
     p-method.
 
-    Parameters
-    ----------
-    lift_slope : float
-        C_L_alpha [1/rad] of the circulatory terms, default 2 pi.
+    Parameters: ``lift_slope`` (:class:`~wingflutter.aero.quasi_steady.SectionModel`).
     """
 
-    lift_slope: float = TWO_PI
     name = "theodorsen"
-
-    def __post_init__(self) -> None:
-        positive("lift_slope", self.lift_slope)
 
     def circulation(self, k):
         """Theodorsen's C(k) [-]."""
