@@ -7,7 +7,7 @@ import scipy.linalg
 from wingflutter import Flow, QuasiSteady, SpeedGrid, Steady, TypicalSection, analyze
 from wingflutter.core.state_space import PolynomialSystem
 from wingflutter.numerics.eigen_sweep import eigen_sweep
-from wingflutter.numerics.tracking import track
+from tests.spectra import spectrum_distance
 
 
 def test_zero_speed_eigenvalues_are_coupled_in_vacuo_frequencies(hp_section):
@@ -77,13 +77,12 @@ def test_tracking_follows_crossing_frequencies_instead_of_sorting():
 
 
 def test_tracking_is_a_permutation_at_every_speed(hp_section):
-    """The composed order is a valid permutation per speed and branches move continuously."""
+    """Every row of the tracked sweep is the spectrum of A(U) (matched, 1e-12) and branches move continuously."""
     system = QuasiSteady(apparent_mass=True).system(hp_section, 1.0)
     speeds = np.linspace(0.0, 3.5, 701)
-    values, vectors = np.linalg.eig(system.matrix(speeds))
-    order = track(values, vectors, system.n_dof)
-    assert np.all(np.sort(order, axis=1) == np.arange(4))
-    tracked = np.take_along_axis(values, order, axis=1)
+    values = np.linalg.eigvals(system.matrix(speeds))
+    tracked = eigen_sweep(system, speeds).eigenvalues
+    assert max(spectrum_distance(t, v) for t, v in zip(tracked, values)) < 1e-12
     jumps = np.abs(np.diff(tracked, axis=0)).max()
     assert jumps < 0.05
 

@@ -41,10 +41,44 @@ def test_hodges_pierce_steady_flutter_matches_hurwitz_boundary(hp_section):
     assert result.exact_flutter_speed == pytest.approx(exact, rel=1e-12)
     assert result.flutter_frequency == pytest.approx(omega, rel=1e-6)
     assert result.mechanism == "hard"
-    # the sweep's damping changes sign exactly across the boundary
-    speeds, sigma = result.sweep.speeds, result.sweep.damping.max(axis=1)
+    # the damping of the sweep's roots (aperiodic ones included) changes sign exactly across the
+    # boundary and stays positive: past flutter by the flutter pair, past divergence by the real root
+    speeds, sigma = result.sweep.speeds, np.nanmax(result.sweep.roots.real, axis=1)
     assert np.all(sigma[speeds < exact] < 1e-9) and np.all(sigma[speeds > exact + 1e-3] > 1e-6)
     assert exact == pytest.approx(1.8425168723825, rel=1e-10)
+
+
+@validation(kind="validation", source="Hodges & Pierce 2011 ch. 5: steady divergence at U_D/(b w_a) = sqrt(8), where det K(U) = 0 and "
+            "one root of lambda^2 = z crosses zero (closed form)",
+            tolerance="the real root is > 1e-9 |lambda| at every grid speed above U_D (1e-6 margin) and matches the closed form 1e-9")
+def test_hodges_pierce_steady_sweep_holds_the_divergent_root(hp_section):
+    """Above U_D = sqrt(8) b omega_alpha the steady sweep holds a positive real root at every speed, in sweep.csv too.
+
+    Steady aerodynamics: lambda^2 = z with det(K + U^2 K_a + z M) = 0. Here the post-flutter pair
+    of z lands on the positive real axis just below U_D, where the smaller z passes through zero
+    (det K(U) = 0) and the larger one stays positive: the divergent root is sqrt(z_max), checked
+    at every speed above U_D.
+    """
+    system = Steady().system(hp_section, 1.0)
+    result = analyze(hp_section, aero=Steady(), flow=_flow(step=0.01, top=4.0))
+    sweep, u_d = result.sweep, math.sqrt(8.0)
+    above = sweep.speeds > u_d * (1.0 + 1e-6)
+    form = system.second_order
+    z = np.array([np.linalg.eigvals(-np.linalg.solve(form.mass, form.stiffness + u * u * form.aero_stiffness))
+                  for u in sweep.speeds[above]])
+    divergent = np.sqrt(np.max(z.real, axis=1))
+    roots = sweep.roots
+    aperiodic = roots.imag == 0.0
+    growth = np.where(aperiodic, roots.real, -np.inf).max(axis=1)
+    assert np.all(growth[above] > 1e-9 * np.max(np.abs(sweep.eigenvalues[above]), axis=1))
+    assert growth[above] == pytest.approx(divergent, rel=1e-9)
+    assert result.divergence_speed == pytest.approx(u_d, rel=1e-12)
+    # sweep.csv: some sigma column is positive on every row above U_D
+    rows = [line.split(",") for line in result.sweep_csv().splitlines()]
+    header, body = rows[0], np.array([[float(x) if x else np.nan for x in row] for row in rows[1:]])
+    sigma = body[:, [i for i, name in enumerate(header) if name.endswith("sigma_1_s")]]
+    assert any("aperiodic" in name for name in header)
+    assert np.all(np.nanmax(sigma, axis=1)[above] > 0.0)
 
 
 @validation(kind="validation", source="Routh-Hurwitz and bialternate-sum boundaries of the quasi-steady Hodges & Pierce section (closed form)",

@@ -7,7 +7,7 @@ unstable; :math:`\\omega` [rad/s] the imaginary part; the NASTRAN-style damping 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -55,6 +55,12 @@ class SpeedGrid:
 class Sweep:
     """Tracked eigenvalues of a system over a speed grid.
 
+    Every root of the system is a column of ``eigenvalues``. The *reported modes* are the
+    oscillatory branches the V-g diagram follows; the *aperiodic roots* are the branches a
+    reported mode's conjugate pair splits into when it meets the real axis (at a divergence one
+    of the two real roots crosses zero), reported where they are real. ``roots`` holds both,
+    so that every root with a physical meaning is shown.
+
     Attributes
     ----------
     speeds : ndarray (N,)
@@ -71,6 +77,11 @@ class Sweep:
         the first speed.
     dof_names : tuple of str
         Structural coordinate names.
+    aperiodic : ndarray (n_aperiodic,) of int
+        Indices of the branches that are a reported mode's conjugate partner at the first speed
+        and real at some speed; empty if no pair reaches the real axis.
+    aperiodic_names : tuple of str
+        Their labels, ``"<mode name>, aperiodic"``.
     """
 
     speeds: np.ndarray
@@ -79,6 +90,8 @@ class Sweep:
     modes: np.ndarray
     mode_names: tuple[str, ...]
     dof_names: tuple[str, ...]
+    aperiodic: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    aperiodic_names: tuple[str, ...] = ()
 
     @property
     def mode_eigenvalues(self) -> np.ndarray:
@@ -103,6 +116,27 @@ class Sweep:
     @property
     def damping_g(self) -> np.ndarray:
         """NASTRAN-style damping g = 2 sigma / omega [-], (N, n_modes); NaN where omega = 0."""
-        omega = self.frequency
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(np.abs(omega) > 0.0, 2.0 * self.damping / np.abs(omega), np.nan)
+        return damping_g(self.mode_eigenvalues)
+
+    @property
+    def roots(self) -> np.ndarray:
+        """Reported modes then aperiodic roots, (N, n_modes + n_aperiodic) [1/s].
+
+        An aperiodic root is NaN on the speeds where its branch is complex (there it is the
+        mirror image of its mode, which the mode's column already shows).
+        """
+        partner = self.eigenvalues[:, self.aperiodic]
+        shown = np.where(partner.imag == 0.0, partner, complex(np.nan, np.nan))
+        return np.concatenate([self.mode_eigenvalues, shown], axis=1)
+
+    @property
+    def root_names(self) -> tuple[str, ...]:
+        """Labels of the columns of :attr:`roots`."""
+        return tuple(self.mode_names) + tuple(self.aperiodic_names)
+
+
+def damping_g(eigenvalues: np.ndarray) -> np.ndarray:
+    """g = 2 sigma / |omega| [-] of eigenvalues [1/s]; NaN where omega = 0 (an aperiodic root)."""
+    omega = np.asarray(eigenvalues).imag
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(np.abs(omega) > 0.0, 2.0 * np.asarray(eigenvalues).real / np.abs(omega), np.nan)

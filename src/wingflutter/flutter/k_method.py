@@ -22,8 +22,8 @@ so that :math:`\\omega = 1/\\sqrt{\\operatorname{Re} Z}` [rad/s],
 g is the structural damping the motion would need to be neutral; g > 0 means the real structure
 (g = 0) is unstable, the convention of :mod:`wingflutter.numerics.eigen_sweep`. Only g = 0 has physical
 meaning: there the k and p-k equations coincide, so both give the same flutter point. The branch
-g(k) of each mode is tracked by eigenvector correlation, and each sign change of g is refined by
-Brent's method in k. A viscous structural damping matrix D is not part of the formulation and is
+g(k) of each mode is tracked by continuation in k (:mod:`wingflutter.numerics.continuation`), and
+each sign change of g is refined by Brent's method in k. A viscous structural damping matrix D is not part of the formulation and is
 ignored (a note says so).
 
 The V-g data come in a :class:`KSweep`: the raw per-mode curves against k, and the same curves
@@ -44,9 +44,12 @@ from wingflutter.flutter.result import FlutterResult, Reference, humps_from, ref
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.flutter.pk import coalescence_on, divergence_from_static, in_vacuo
 from wingflutter.core.sweep import Sweep
-from wingflutter.numerics.tracking import track
+from wingflutter.numerics.continuation import continue_branches, eigenvalue_slopes
 
 REFINE_RTOL = 1e-12
+# Relative step of the central difference for dQ/dk: eps^(1/3) balances its truncation error
+# O(step^2) against its round-off O(eps/step), both about eps^(2/3).
+DIFF_STEP = float(np.finfo(float).eps ** (1.0 / 3.0))
 
 
 @dataclass(frozen=True)
@@ -72,6 +75,16 @@ def _solve_z(fd: FrequencyDomainSystem, k: np.ndarray):
     q = fd.aero(k)
     lhs = fd.mass + (0.5 * fd.density * fd.reference_length**2 / (k * k))[:, None, None] * q
     return np.linalg.eig(np.linalg.solve(fd.stiffness, lhs))
+
+
+def _z_and_slopes(fd: FrequencyDomainSystem, k: np.ndarray):
+    """Z (n_k, n) with dZ/dk (n_k, n) by first-order perturbation, the branches' continuation data."""
+    z, vec = _solve_z(fd, k)
+    step = DIFF_STEP * k
+    dq = (fd.aero(k + step) - fd.aero(k - step)) / (2.0 * step)[:, None, None]
+    c = 0.5 * fd.density * fd.reference_length**2
+    rate = c * (dq / (k * k)[:, None, None] - 2.0 * fd.aero(k) / (k**3)[:, None, None])
+    return z, eigenvalue_slopes(vec, np.linalg.solve(fd.stiffness, rate)), vec
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -127,8 +140,8 @@ class KMethod:
         """
         _, _, names = in_vacuo(fd)
         ks = self.k_grid(fd, flow)
-        z, vec = _solve_z(fd, ks)
-        order = track(z, vec, fd.n_dof, dof_scale=fd.dof_scale)
+        z, slopes, vec = _z_and_slopes(fd, ks)
+        order = continue_branches(ks, z, slopes, lambda k: _z_and_slopes(fd, k)[:2])
         z = np.take_along_axis(z, order, axis=1)
         vec = np.take_along_axis(vec, order[:, None, :], axis=2)
         start = np.argsort(z[0].real)[::-1]  # largest Re Z = lowest frequency first

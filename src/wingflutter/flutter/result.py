@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass, field
 
 from wingflutter.flutter.detection import Coalescence, Crossing
-from wingflutter.core.sweep import Sweep
+from wingflutter.core.sweep import Sweep, damping_g
 
 
 @dataclass(frozen=True)
@@ -191,17 +191,24 @@ class FlutterResult:
 
 
 def sweep_to_csv(sweep: Sweep) -> str:
-    """CSV text of a tracked sweep (one row per speed, 12 significant digits)."""
+    """CSV text of a tracked sweep (one row per speed, 12 significant digits).
+
+    Columns per root of :attr:`Sweep.roots` (the reported modes, then their aperiodic roots):
+    sigma [1/s], g [-], omega [rad/s] and f [Hz]. An aperiodic root's cells are empty where it is
+    complex (its mode's columns show the pair there); its g is empty, omega being zero.
+    """
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     header = ["speed_m_s"]
-    for name in sweep.mode_names:
+    names = sweep.root_names
+    for name in names:
         header += [f"{name} sigma_1_s", f"{name} g", f"{name} omega_rad_s", f"{name} frequency_hz"]
     writer.writerow(header)
-    cols = [sweep.damping, sweep.damping_g, sweep.frequency, sweep.frequency_hz]
+    roots = sweep.roots
+    cols = [roots.real, damping_g(roots), roots.imag, roots.imag / (2.0 * math.pi)]
     for k, u in enumerate(sweep.speeds):
         row = [f"{u:.12g}"]
-        for j in range(len(sweep.mode_names)):
+        for j in range(len(names)):
             row += [_fmt(c[k, j]) for c in cols]
         writer.writerow(row)
     return buf.getvalue()

@@ -1,12 +1,11 @@
-"""p-method eigenvalue sweep over airspeed with tracked modes.
+"""p-method eigenvalue sweep over airspeed with every root tracked.
 
 At every speed of the grid the eigenvalues :math:`\\lambda = \\sigma + i\\omega` of
 :math:`A(U)` (see :mod:`wingflutter.core.state_space`) are computed, all speeds in one batched
-:func:`numpy.linalg.eig` call, and the branches are tracked by eigenvector correlation
-(:mod:`wingflutter.numerics.tracking`). Where the correlation cannot decide, the tracker pairs by the
-eigenvalue derivatives :math:`d\\lambda/dU` [1/m] computed here, only at those few speeds:
-implicit differentiation of :math:`\\det Z(\\lambda, U)` for two degrees of freedom, first-order
-perturbation with left and right eigenvectors otherwise.
+:mod:`numpy.linalg` call, together with their derivatives :math:`d\\lambda/dU` [1/m]: implicit
+differentiation of :math:`\\det Z(\\lambda, U)` for two degrees of freedom, first-order
+perturbation with left and right eigenvectors otherwise. The branches follow by predictor-corrector
+continuation (:mod:`wingflutter.numerics.continuation`).
 
 Sign conventions: :math:`\\sigma` [1/s] is the real part, positive = growing = unstable;
 :math:`\\omega` [rad/s] the imaginary part; the NASTRAN-style damping is
@@ -17,21 +16,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from wingflutter.core.state_space import PolynomialSystem
 from wingflutter.core.sweep import Sweep
 from wingflutter.core.validate import InputError
-from wingflutter.core.state_space import PolynomialSystem
-from wingflutter.numerics.tracking import correlation_vectors, shape_vectors, track, track_shapes
+from wingflutter.numerics.continuation import DOUBLE_ROOT, continue_branches, eigenvalue_slopes
 
 MAX_SWEEP_BYTES = 2 * 1024**3
-# Two eigenvalues closer than this, relative to the largest |lambda|, are one double root (a
-# crossing on that very speed; round-off splits a defective pair by about sqrt(eps)), and the
-# relative speed step to the one-sided difference that separates its two branches.
-DOUBLE_ROOT = 1e-6
+# Relative speed step of the one-sided difference that separates the two branches of a double root.
 SPLIT_STEP = 1e-5
 
 
 def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
-    """Eigenvalues of ``system`` at every speed, tracked by eigenvector correlation.
+    """Eigenvalues of ``system`` at every speed, every root tracked as a branch.
 
     Parameters
     ----------
@@ -43,35 +39,19 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
     Returns
     -------
     Sweep
+        The reported modes are the n_dof oscillatory branches of the first speed; the conjugate
+        partner of each is reported as its aperiodic root where it is real (past a divergence).
     """
     speeds = np.asarray(speeds, dtype=float)
     n = system.n_states
     if speeds.size * n * n * 16 * 3 > MAX_SWEEP_BYTES:
         raise InputError(f"a sweep of {speeds.size:,} speeds of a {n}-state system needs more than 2 GiB; use fewer speeds")
+    values, slopes, vectors = _spectrum(system, speeds)
+    order = continue_branches(speeds, values, slopes, lambda at: _spectrum(system, at)[:2])
     if system.second_order is not None and system.n_dof == 2:
-        values = np.linalg.eigvals(system.matrix(speeds))
         shapes = _mode_shapes_2dof(system.second_order, speeds, values)
-
-        def solve(at):
-            lam = np.linalg.eigvals(system.matrix(at))
-            return lam, shape_vectors(lam, _commensurate(_mode_shapes_2dof(system.second_order, at, lam), system.dof_scale))
-
-        def slope(at, lam):
-            return _split_double_roots(system, at, lam, _slopes_2dof(system.second_order, at, lam))
-
-        order = track_shapes(values, _commensurate(shapes, system.dof_scale), speeds=speeds, solve=solve, slope=slope)
-        content = np.ones(values.shape[1])
+        content = np.ones(n)
     else:
-        values, vectors = np.linalg.eig(system.matrix(speeds))
-
-        def solve(at):
-            lam, vec = np.linalg.eig(system.matrix(at))
-            return lam, correlation_vectors(lam, vec, system.n_dof, system.dof_scale)
-
-        def slope(at, lam):
-            return _split_double_roots(system, at, lam, _slopes(system, at, lam))
-
-        order = track(values, vectors, system.n_dof, speeds=speeds, solve=solve, slope=slope, dof_scale=system.dof_scale)
         content = _structural_content(values[0], vectors[0], system.n_dof)[order[0]]
         shapes = vectors[:, : system.n_dof, :]
         norm = np.linalg.norm(shapes, axis=1, keepdims=True)
@@ -79,6 +59,7 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
     values = np.take_along_axis(values, order, axis=1)
     shapes = np.take_along_axis(shapes, order[:, None, :], axis=2)
     modes, names = _reported_modes(values[0], shapes[0], content, system)
+    aperiodic, aperiodic_names = _aperiodic_partners(values, modes, names)
     return Sweep(
         speeds=speeds,
         eigenvalues=values,
@@ -86,7 +67,27 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
         modes=modes,
         mode_names=names,
         dof_names=system.dof_names,
+        aperiodic=aperiodic,
+        aperiodic_names=aperiodic_names,
     )
+
+
+def _spectrum(system: PolynomialSystem, speeds: np.ndarray):
+    """Eigenvalues (K, n), their derivatives d lambda / dU (K, n) [1/m] and, for the general path,
+    the right eigenvectors (K, n, n) (else None) at speeds (K,) [m/s].
+
+    A 2-DOF second-order system needs only the eigenvalues (one ``eigvals`` call) and the closed
+    form of :func:`_slopes_2dof`; any other system one ``eig`` call and :func:`eigenvalue_slopes`.
+    """
+    if system.second_order is not None and system.n_dof == 2:
+        values = np.linalg.eigvals(system.matrix(speeds))
+        right = None
+        slopes = _slopes_2dof(system.second_order, speeds, values)
+    else:
+        values, right = np.linalg.eig(system.matrix(speeds))
+        slopes = eigenvalue_slopes(right, system.a1 + 2.0 * speeds[:, None, None] * system.a2)
+    slopes = _split_double_roots(system, speeds, values, slopes)
+    return values, slopes, right
 
 
 def _mode_shapes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -110,18 +111,6 @@ def _mode_shapes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarra
     first = np.where(use1, z12, z22)
     second = -np.where(use1, z11, z21)
     norm = np.sqrt(np.abs(first) ** 2 + np.abs(second) ** 2)
-    norm = np.where(norm > 0.0, norm, 1.0)
-    return np.stack([first / norm, second / norm], axis=-2)
-
-
-def _commensurate(shapes: np.ndarray, dof_scale: np.ndarray) -> np.ndarray:
-    """Unit 2-DOF shapes (..., 2, n) in commensurate coordinates (h/b, alpha), for the correlation only.
-
-    The MAC of raw [h (m), alpha (rad)] shapes would change with the unit of length.
-    """
-    s0, s1 = (float(x) for x in dof_scale)
-    first, second = shapes[..., 0, :] * s0, shapes[..., 1, :] * s1
-    norm = np.sqrt(first.real**2 + first.imag**2 + second.real**2 + second.imag**2)
     norm = np.where(norm > 0.0, norm, 1.0)
     return np.stack([first / norm, second / norm], axis=-2)
 
@@ -150,28 +139,6 @@ def _slopes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
         det_u = u11 * z22 + z11 * u22 - u12 * z21 - z12 * u21
         det_lam = l11 * z22 + z11 * l22 - l12 * z21 - z12 * l21
         return -det_u / det_lam
-
-
-def _slopes(system: PolynomialSystem, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
-    r"""Derivatives :math:`d\lambda/dU` [1/m] of eigenvalues (K, n) at speeds (K,) [m/s], any system.
-
-    First-order perturbation of a simple eigenvalue:
-    :math:`d\lambda_i/dU = w_i A'(U) v_i / (w_i v_i)` with :math:`A'(U) = A_1 + 2UA_2`, v the right
-    eigenvectors and w the left ones, the rows of :math:`V^{-1}` (so that :math:`w_i v_i = 1`; the
-    pseudo-inverse if V is exactly singular). One decomposition per speed serves all its
-    eigenvalues, which are matched to ``values`` by nearness. Called only for the few speeds of
-    ambiguous steps; huge or not finite at a defective eigenvalue, where V is singular.
-    """
-    lam, right = np.linalg.eig(system.matrix(speeds))
-    try:
-        left = np.linalg.inv(right)
-    except np.linalg.LinAlgError:
-        left = np.linalg.pinv(right)
-    rate = system.a1 + 2.0 * speeds[:, None, None] * system.a2
-    with np.errstate(all="ignore"):
-        own = np.einsum("kij,kjl,kli->ki", left, rate, right)
-    nearest = np.argmin(np.abs(values[:, :, None] - lam[:, None, :]), axis=-1)
-    return np.take_along_axis(own, nearest, axis=-1)
 
 
 def _split_double_roots(system: PolynomialSystem, speeds: np.ndarray, values: np.ndarray, slopes: np.ndarray) -> np.ndarray:
@@ -238,3 +205,28 @@ def _reported_modes(values0: np.ndarray, shapes0: np.ndarray, content0: np.ndarr
         dominant = system.dof_names[int(np.argmax(np.abs(shapes0[:, j]) * system.dof_scale))]
         names.append(f"mode {rank} ({dominant})")
     return modes, tuple(names)
+
+
+def _aperiodic_partners(values: np.ndarray, modes: np.ndarray, names: tuple[str, ...]):
+    """Branches (indices, names) that are the conjugate partner of a reported mode at the first speed
+    and real at some speed of the sweep.
+
+    A conjugate pair that meets on the real axis splits into two real roots (at a divergence one
+    of them crosses zero); the mode's own branch continues as one of them and its partner as the
+    other, which of the two being decided by round-off. The partner is reported as
+    ``"<mode name>, aperiodic"``. LAPACK returns a real root of a real matrix with an imaginary
+    part of exactly zero, so "real" needs no tolerance.
+    """
+    first = values[0]
+    reported = set(int(m) for m in modes)
+    out, labels = [], []
+    for mode, name in zip(modes, names):
+        if first[mode].imag == 0.0:
+            continue
+        distance = np.abs(first - np.conj(first[mode]))
+        distance[list(reported | set(out))] = np.inf
+        partner = int(np.argmin(distance))
+        if distance[partner] <= DOUBLE_ROOT * np.max(np.abs(first)) and np.any(values[:, partner].imag == 0.0):
+            out.append(partner)
+            labels.append(f"{name}, aperiodic")
+    return np.array(out, dtype=int), tuple(labels)
