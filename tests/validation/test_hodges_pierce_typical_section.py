@@ -7,6 +7,8 @@ tolerance is 1e-6 as the issue asks; the steady flutter speed has no published d
 it is checked against the exact Routh-Hurwitz boundary of the same equations.
 """
 
+import csv
+import io
 import math
 
 import numpy as np
@@ -74,7 +76,7 @@ def test_hodges_pierce_steady_sweep_holds_the_divergent_root(hp_section):
     assert growth[above] == pytest.approx(divergent, rel=1e-9)
     assert result.divergence_speed == pytest.approx(u_d, rel=1e-12)
     # sweep.csv: some sigma column is positive on every row above U_D
-    rows = [line.split(",") for line in result.sweep_csv().splitlines()]
+    rows = list(csv.reader(io.StringIO(result.sweep_csv())))
     header, body = rows[0], np.array([[float(x) if x else np.nan for x in row] for row in rows[1:]])
     sigma = body[:, [i for i, name in enumerate(header) if name.endswith("sigma_1_s")]]
     assert any("aperiodic" in name for name in header)

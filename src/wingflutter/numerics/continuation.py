@@ -130,7 +130,8 @@ def decide(start, end) -> tuple[np.ndarray, np.ndarray]:
         ahead = lam0 + h * rate0
         behind = lam1 - h * rate1
         cost = np.abs(lam1[:, None, :] - ahead[:, :, None]) + np.abs(lam0[:, :, None] - behind[:, None, :])
-    cost = np.nan_to_num(cost, nan=UNREACHABLE, posinf=UNREACHABLE)
+    if not (np.isfinite(ahead).all() and np.isfinite(behind).all()):
+        np.nan_to_num(cost, copy=False, nan=UNREACHABLE, posinf=UNREACHABLE)
     perm = _assign(cost)
     chosen = np.take_along_axis(cost, perm[..., None], axis=-1)[..., 0]
     gap = np.minimum(gap0, np.take_along_axis(gap1, perm, axis=-1))
@@ -144,10 +145,17 @@ def root_gaps(values: np.ndarray) -> np.ndarray:
     (double) root; the distance to the nearest root outside that cluster counts, infinite if
     there is none.
     """
-    distance = np.abs(values[..., :, None] - values[..., None, :])
+    n = values.shape[-1]
     tie = DOUBLE_ROOT * np.max(np.abs(values), axis=-1)
-    distance[distance <= tie[..., None, None]] = np.inf
-    return np.min(distance, axis=-1)
+    gap = np.full(values.shape, np.inf)
+    # one pass per pair of columns: far cheaper than an (..., n, n) array for a few roots
+    for i in range(n):
+        for j in range(i + 1, n):
+            d = np.abs(values[..., i] - values[..., j])
+            d[d <= tie] = np.inf
+            np.minimum(gap[..., i], d, out=gap[..., i])
+            np.minimum(gap[..., j], d, out=gap[..., j])
+    return gap
 
 
 def _assign(cost: np.ndarray) -> np.ndarray:

@@ -46,9 +46,10 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
     n = system.n_states
     if speeds.size * n * n * 16 * 3 > MAX_SWEEP_BYTES:
         raise InputError(f"a sweep of {speeds.size:,} speeds of a {n}-state system needs more than 2 GiB; use fewer speeds")
-    values, slopes, vectors = _spectrum(system, speeds)
-    order = continue_branches(speeds, values, slopes, lambda at: _spectrum(system, at)[:2])
-    if system.second_order is not None and system.n_dof == 2:
+    coef = _det_coefficients(system.second_order) if _is_2dof(system) else None
+    values, slopes, vectors = _spectrum(system, speeds, coef)
+    order = continue_branches(speeds, values, slopes, lambda at: _spectrum(system, at, coef)[:2])
+    if coef is not None:
         shapes = _mode_shapes_2dof(system.second_order, speeds, values)
         content = np.ones(n)
     else:
@@ -72,17 +73,22 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
     )
 
 
-def _spectrum(system: PolynomialSystem, speeds: np.ndarray):
+def _is_2dof(system: PolynomialSystem) -> bool:
+    return system.second_order is not None and system.n_dof == 2
+
+
+def _spectrum(system: PolynomialSystem, speeds: np.ndarray, coef):
     """Eigenvalues (K, n), their derivatives d lambda / dU (K, n) [1/m] and, for the general path,
     the right eigenvectors (K, n, n) (else None) at speeds (K,) [m/s].
 
-    A 2-DOF second-order system needs only the eigenvalues (one ``eigvals`` call) and the closed
-    form of :func:`_slopes_2dof`; any other system one ``eig`` call and :func:`eigenvalue_slopes`.
+    A 2-DOF second-order system (``coef`` its :func:`_det_coefficients`) needs only the
+    eigenvalues (one ``eigvals`` call) and the closed form of :func:`_slopes_2dof`; any other
+    system (``coef`` None) one ``eig`` call and :func:`eigenvalue_slopes`.
     """
-    if system.second_order is not None and system.n_dof == 2:
+    if coef is not None:
         values = np.linalg.eigvals(system.matrix(speeds))
         right = None
-        slopes = _slopes_2dof(system.second_order, speeds, values)
+        slopes = _slopes_2dof(coef, speeds, values)
     else:
         values, right = np.linalg.eig(system.matrix(speeds))
         slopes = eigenvalue_slopes(right, system.a1 + 2.0 * speeds[:, None, None] * system.a2)
@@ -115,30 +121,48 @@ def _mode_shapes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarra
     return np.stack([first / norm, second / norm], axis=-2)
 
 
-def _slopes_2dof(form, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
+def _slopes_2dof(coef: np.ndarray, speeds: np.ndarray, values: np.ndarray) -> np.ndarray:
     r"""Derivatives :math:`d\lambda/dU` [1/m] of eigenvalues (K, n) at speeds (K,) [m/s], 2-DOF system.
 
-    Each eigenvalue is a root of :math:`\det Z(\lambda, U) = 0`, with Z as in
+    Each eigenvalue is a root of :math:`P(\lambda, U) = \det Z(\lambda, U) = 0`, with Z as in
     :func:`_mode_shapes_2dof`, so by implicit differentiation
-    :math:`d\lambda/dU = -(\partial_U \det Z)/(\partial_\lambda \det Z)`, where
-    :math:`\partial_U Z = C\lambda + 2UK_a` and :math:`\partial_\lambda Z = 2M\lambda + UC`.
-    Infinite or NaN at a double root (a defective matrix).
+    :math:`d\lambda/dU = -\partial_U P/\partial_\lambda P`. P is a polynomial of degree 4 in
+    both variables (:func:`_det_coefficients`), so both partial derivatives are a few Horner
+    steps; ``coef`` holds its coefficients. Infinite or NaN at a double root (a defective matrix).
     """
+    top = coef.shape[0] - 1
+    u = np.vander(speeds, top + 1, increasing=True)
+    # coefficients of lambda^p in P and in dP/dU, one column per power p
+    in_lam = u @ coef.T
+    rate_u = (u[:, :-1] * np.arange(1, top + 1)) @ coef[:, 1:].T
     lam = values
-    u = speeds[:, None]
-
-    def entries(i, j):
-        z = form.mass[i, j] * lam * lam + (u * form.damping[i, j]) * lam + (form.stiffness[i, j] + u * u * form.aero_stiffness[i, j])
-        z_u = form.damping[i, j] * lam + 2.0 * u * form.aero_stiffness[i, j]
-        z_lam = 2.0 * form.mass[i, j] * lam + u * form.damping[i, j]
-        return z, z_u, z_lam
-
-    # Overflow only makes a slope unusable, which the tracker allows for.
+    # Overflow only makes a slope unusable, which the continuation allows for.
     with np.errstate(all="ignore"):
-        (z11, u11, l11), (z12, u12, l12), (z21, u21, l21), (z22, u22, l22) = (entries(0, 0), entries(0, 1), entries(1, 0), entries(1, 1))
-        det_u = u11 * z22 + z11 * u22 - u12 * z21 - z12 * u21
-        det_lam = l11 * z22 + z11 * l22 - l12 * z21 - z12 * l21
-        return -det_u / det_lam
+        d_lam = top * in_lam[:, top : top + 1] * lam + (top - 1) * in_lam[:, top - 1 : top]
+        d_u = rate_u[:, top : top + 1] * lam + rate_u[:, top - 1 : top]
+        for p in range(top - 2, -1, -1):
+            if p:
+                d_lam = d_lam * lam + p * in_lam[:, p : p + 1]
+            d_u = d_u * lam + rate_u[:, p : p + 1]
+        return -d_u / d_lam
+
+
+def _det_coefficients(form) -> np.ndarray:
+    """D (5, 5) with :math:`\\det Z(\\lambda, U) = \\sum_{p,q} D_{pq}\\lambda^p U^q` for a 2-DOF form."""
+
+    def entry(i, j):
+        c = np.zeros((3, 3))
+        c[2, 0], c[1, 1], c[0, 0], c[0, 2] = form.mass[i, j], form.damping[i, j], form.stiffness[i, j], form.aero_stiffness[i, j]
+        return c
+
+    def product(x, y):
+        out = np.zeros((5, 5))
+        for p in range(3):
+            for q in range(3):
+                out[p : p + 3, q : q + 3] += x[p, q] * y
+        return out
+
+    return product(entry(0, 0), entry(1, 1)) - product(entry(0, 1), entry(1, 0))
 
 
 def _split_double_roots(system: PolynomialSystem, speeds: np.ndarray, values: np.ndarray, slopes: np.ndarray) -> np.ndarray:
@@ -152,11 +176,15 @@ def _split_double_roots(system: PolynomialSystem, speeds: np.ndarray, values: np
     gets which does not matter, only that every step through that speed sees the same.
     """
     n = values.shape[1]
-    gap = np.abs(values[:, :, None] - values[:, None, :])
     tol = DOUBLE_ROOT * np.max(np.abs(values), axis=1)
-    row, first, second = np.nonzero((gap <= tol[:, None, None]) & np.triu(np.ones((n, n), dtype=bool), 1))
+    # one pass per pair of columns: far cheaper than an (N, n, n) distance array for a few states
+    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    close = np.stack([np.abs(values[:, i] - values[:, j]) <= tol for i, j in pairs], axis=1) if pairs else np.zeros((values.shape[0], 0), bool)
+    row, pair = np.nonzero(close)
     if not row.size:
         return slopes
+    first = np.array([pairs[k][0] for k in pair], dtype=int)
+    second = np.array([pairs[k][1] for k in pair], dtype=int)
     rows, where = np.unique(row, return_inverse=True)
     delta = SPLIT_STEP * np.where(speeds[rows] > 0.0, speeds[rows], 1.0)
     with np.errstate(over="ignore", invalid="ignore"):
