@@ -1,67 +1,133 @@
-"""Mode tracking by tangents where the eigenvectors cannot decide (issue 7: one-way coupled crossings)."""
+"""Branch tracking by predictor-corrector continuation (numerics.continuation): one rule, every root."""
 
 import warnings
 
 import numpy as np
 import pytest
+from scipy.optimize import linear_sum_assignment
 
 from wingflutter import Jones, QuasiSteady, Steady, TypicalSection
 from wingflutter.core.state_space import PolynomialSystem
-from wingflutter.numerics.eigen_sweep import SPLIT_STEP, _slopes, _slopes_2dof, _split_double_roots, eigen_sweep
-from wingflutter.numerics.tracking import tangent_permutations
-
-# Parallel eigenvectors: every root correlates perfectly with every root of its own half-plane.
-PARALLEL = np.array([[[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0], [1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0]]])
+from wingflutter.numerics.continuation import ACCEPT, continue_branches, decide, eigenvalue_slopes, root_gaps
+from wingflutter.numerics.eigen_sweep import SPLIT_STEP, _det_coefficients, _slopes_2dof, _split_double_roots, eigen_sweep
 
 
-def _pair(omega_from, omega_to, slope_from, slope_to, step):
-    """tangent_permutations of one step of two undamped branches with their conjugates."""
-    def roots(omega):
-        return np.array([[1j * omega[0], -1j * omega[0], 1j * omega[1], -1j * omega[1]]])
-
-    def slopes(rate):
-        return np.array([[1j * rate[0], -1j * rate[0], 1j * rate[1], -1j * rate[1]]])
-
-    return tangent_permutations(roots(omega_from), roots(omega_to), slopes(slope_from), slopes(slope_to), np.array([step]), PARALLEL)
+def _step(lam_from, lam_to, slope_from, slope_to, h):
+    """decide() on one step from p = 0 to p = h."""
+    lam_from, lam_to = np.atleast_2d(np.asarray(lam_from, complex)), np.atleast_2d(np.asarray(lam_to, complex))
+    start = (np.array([0.0]), lam_from, np.atleast_2d(np.asarray(slope_from, complex)), root_gaps(lam_from))
+    end = (np.array([h]), lam_to, np.atleast_2d(np.asarray(slope_to, complex)), root_gaps(lam_to))
+    perm, accepted = decide(start, end)
+    return perm[0].tolist(), bool(accepted[0])
 
 
 def test_crossing_at_the_start_of_a_step_is_kept():
     """omega_1 = 0.5 and omega_2 = 0.6 - U cross at U = 0.1, just after the step start U = 0.099.
 
-    At the start the nearest root of branch 2 (0.501) is branch 1 (0.5); the tangents (slopes 0
-    and -1) still pair each branch with itself, decisively.
+    At the start the nearest root of branch 2 (0.501) is branch 1 (0.5); each root's own tangent
+    (slopes 0 and -1) carries it exactly to its continuation, so the step is accepted as is.
     """
-    perm, decisive = _pair((0.5, 0.501), (0.5, 0.4), (0.0, -1.0), (0.0, -1.0), 0.101)
-    assert perm[0].tolist() == [0, 1, 2, 3]
-    assert decisive[0]
+    perm, accepted = _step([0.5j, 0.501j], [0.5j, 0.4j], [0.0, -1.0j], [0.0, -1.0j], 0.101)
+    assert perm == [0, 1] and accepted
 
 
-def test_tangents_do_not_decide_next_to_a_coalescence():
+def test_a_step_next_to_a_coalescence_is_not_accepted():
     """omega = 0.5 +- sqrt(1 - U) from U = 0.99 to 0.9999: the slopes grow like 1/sqrt(1 - U).
 
-    First-order predictions overshoot for both candidates alike (miss ratio 0.67 > 0.25), so the
-    step is left to the fallback rule.
+    The first-order predictions overshoot by more than a quarter of the gap, so the step is halved.
     """
     root = np.sqrt(1.0 - np.array([0.99, 0.9999]))
     rate = 0.5 / root
-    perm, decisive = _pair((0.5 + root[0], 0.5 - root[0]), (0.5 + root[1], 0.5 - root[1]),
-                           (-rate[0], rate[0]), (-rate[1], rate[1]), 0.0099)
-    assert not decisive[0]
-    assert sorted(perm[0].tolist()) == [0, 1, 2, 3]
+    _, accepted = _step([0.5j + 1j * root[0], 0.5j - 1j * root[0]], [0.5j + 1j * root[1], 0.5j - 1j * root[1]],
+                        [-1j * rate[0], 1j * rate[0]], [-1j * rate[1], 1j * rate[1]], 0.0099)
+    assert not accepted
 
 
-def test_conjugate_is_never_a_continuation():
-    """A tangent overshooting across the real axis (omega = 0.01, slope -50, h = 0.0016) points at
-    the conjugate of the root's own continuation; the half-plane rule keeps the pairing in the
-    upper half-plane (without it the conjugate costs less: 0.08 against 0.2).
+def test_acceptance_is_a_quarter_of_the_gap():
+    """Two roots 1 apart, predictions off by 0.2 and 0.3 of the gap (forward plus backward miss)."""
+    for miss, expected in ((0.2, True), (0.3, False)):
+        _, accepted = _step([0.0, 1.0], [0.5 * miss, 1.0], [0.0, 0.0], [0.0, 0.0], 1.0)
+        assert accepted is expected and (miss < ACCEPT) is expected
+
+
+def test_crossing_between_grid_speeds_is_halved_until_resolved():
+    """lambda_1 = i U^2 (slope 2iU) and lambda_2 = i (1 - U) cross inside every step of a coarse grid.
+
+    Nearest-value pairing would swap them near the crossing; continuation keeps each closed form (1e-12).
     """
-    perm, _ = _pair((0.8, 0.01), (0.8, 0.07), (0.0, -50.0), (0.0, 0.0), 0.0016)
-    assert perm[0].tolist() == [0, 1, 2, 3]
+    def solve(at):
+        at = np.asarray(at, float)
+        return np.stack([1j * at**2, 1j * (1.0 - at)], axis=1), np.stack([2j * at, -1j * np.ones_like(at)], axis=1)
+
+    speeds = np.linspace(0.0, 1.0, 7)
+    values, slopes = solve(speeds)
+    values, slopes = values[:, ::-1].copy(), slopes[:, ::-1].copy()
+    values[3:], slopes[3:] = values[3:, ::-1], slopes[3:, ::-1]  # solver order changes mid-sweep
+    order = continue_branches(speeds, values, slopes, solve)
+    tracked = np.take_along_axis(values, order, axis=1)
+    assert tracked[:, 0] == pytest.approx(1j * (1.0 - speeds), abs=1e-12)
+    assert tracked[:, 1] == pytest.approx(1j * speeds**2, abs=1e-12)
+
+
+def _damped_oscillator():
+    """x'' + 2U x' + x = 0: lambda = -U +- i sqrt(1 - U^2), a pair that meets on the real axis at U = 1."""
+    return PolynomialSystem(a0=np.array([[0.0, 1.0], [-1.0, 0.0]]), a1=np.array([[0.0, 0.0], [0.0, -2.0]]),
+                            a2=np.zeros((2, 2)), dof_names=("x",))
+
+
+def test_conjugates_are_never_mixed_and_both_real_roots_are_carried():
+    """Up to the exceptional point U = 1 the upper branch is -U + i sqrt(1 - U^2) (1e-12); past it the two
+    branches are the two real roots -U +- sqrt(U^2 - 1), each continuous, whichever continues which
+    (round-off decides that at the split)."""
+    speeds = np.concatenate([np.linspace(0.0, 0.999999, 400), np.linspace(1.000001, 2.0, 101)])
+    sweep = eigen_sweep(_damped_oscillator(), speeds)
+    upper = int(np.argmax(sweep.eigenvalues[0].imag))
+    below = speeds < 1.0
+    closed = -speeds + 1j * np.sqrt(np.abs(1.0 - speeds**2))
+    assert sweep.eigenvalues[below, upper] == pytest.approx(closed[below], abs=1e-12)
+    above = ~below
+    pair = np.sort(sweep.eigenvalues[above].real, axis=1)
+    root = np.sqrt(speeds[above] ** 2 - 1.0)
+    assert pair == pytest.approx(np.stack([-speeds[above] - root, -speeds[above] + root], axis=1), abs=1e-12)
+    branch = sweep.eigenvalues[above]
+    assert np.all(np.diff(branch.real, axis=0)[:, upper] * np.diff(branch.real, axis=0)[:, 1 - upper] < 0.0)
+    assert sweep.aperiodic.tolist() == [1 - upper] and sweep.aperiodic_names == ("mode 1 (x), aperiodic",)
+
+
+def _nearest_chain(values: np.ndarray) -> np.ndarray:
+    """Independent reference: pair each row with the previous one by the optimal assignment of distances."""
+    out = values.copy()
+    for k in range(1, values.shape[0]):
+        _, cols = linear_sum_assignment(np.abs(out[k - 1][:, None] - values[k][None, :]))
+        out[k] = values[k][cols]
+    return out
 
 
 def _section():
     return TypicalSection.from_nondimensional(mass_ratio=20.0, frequency_ratio=0.4, radius_of_gyration_squared=0.24,
                                               elastic_axis=-0.2, cg_offset=0.1, semichord=1.0, pitch_frequency=1.0, density=1.0)
+
+
+@pytest.mark.parametrize("aero", [QuasiSteady(apparent_mass=True), Jones()])
+def test_coarse_branches_equal_a_fine_nearest_neighbour_reference(aero):
+    """41 speeds through flutter against 40,001 speeds tracked by nearest distances (1e-10 |lambda|).
+
+    The fine steps (1e-4 b omega_alpha) are far below every gap, so nearest-distance pairing is
+    right there: an independent reference. Compared up to the first speed where a pair has split
+    into real roots (beyond it which real root continues which member is a convention).
+    """
+    system = aero.system(_section(), 1.0)
+    fine_speeds = np.linspace(0.0, 4.0, 40_001)
+    fine = _nearest_chain(np.linalg.eigvals(system.matrix(fine_speeds)))[::1000]
+    coarse = eigen_sweep(system, fine_speeds[::1000]).eigenvalues
+    # matched at the second speed: at U = 0 the aerodynamic lag roots are all zero, one repeated root
+    fine = fine[:, [int(np.argmin(np.abs(fine[1] - value))) for value in coarse[1]]]
+    real = np.sum(fine.imag == 0.0, axis=1)
+    later = np.flatnonzero(real[1:] > real[1])
+    upto = 1 + int(later[0]) if later.size else fine.shape[0]
+    assert upto > 20
+    scale = np.max(np.abs(fine), axis=1, keepdims=True)
+    assert np.max(np.abs(coarse[1:upto] - fine[1:upto]) / scale[1:upto]) < 1e-10
 
 
 @pytest.mark.parametrize("aero", [Steady(), QuasiSteady(apparent_mass=True), Jones()])
@@ -72,25 +138,26 @@ def test_eigenvalue_derivatives_equal_central_differences(aero):
     """
     system = aero.system(_section(), 1.0)
     speeds, h = np.array([0.7, 1.3, 2.1]), 1e-6
-    values = np.linalg.eigvals(system.matrix(speeds))
+    values, right = np.linalg.eig(system.matrix(speeds))
     ahead, behind = np.linalg.eigvals(system.matrix(speeds + h)), np.linalg.eigvals(system.matrix(speeds - h))
 
     def nearest(roots):
         return np.take_along_axis(roots, np.argmin(np.abs(values[:, :, None] - roots[:, None, :]), axis=-1), axis=-1)
 
     central = (nearest(ahead) - nearest(behind)) / (2.0 * h)
-    assert np.max(np.abs(_slopes(system, speeds, values) - central)) < 1e-8
+    general = eigenvalue_slopes(right, system.a1 + 2.0 * speeds[:, None, None] * system.a2)
+    assert np.max(np.abs(general - central)) < 1e-8
     if system.second_order is not None:
-        assert np.max(np.abs(_slopes_2dof(system.second_order, speeds, values) - central)) < 1e-8
+        closed = _slopes_2dof(_det_coefficients(system.second_order), speeds, values)
+        assert np.max(np.abs(closed - central)) < 1e-8
 
 
 @pytest.mark.parametrize("top, points", [(0.962, 21), (0.962, 41), (0.973, 101), (0.979, 41), (0.986, 41)])
 def test_general_path_keeps_a_one_way_coupled_crossing(top, points):
     """omega_1^2 = 1/4 (x1 forced by x2, not the reverse) and omega_2^2 = 1 - U^2 cross at U = sqrt(3)/2.
 
-    A state-space system without second-order form takes the eigenvector path; on these grids the
-    crossing fell in the first sub-step of a refined step, where linear extrapolation had no
-    previous speed and the branches swapped. Branch 1 must stay at omega = 1/2 (1e-9).
+    A state-space system without second-order form takes the eigenvector path; the mode shapes
+    turn parallel at the crossing, the eigenvalue tangents do not. Branch 1 stays at omega = 1/2 (1e-9).
     """
     zero, eye = np.zeros((2, 2)), np.eye(2)
     a0 = np.block([[zero, eye], [-np.diag([0.25, 1.0]), zero]])
@@ -101,18 +168,19 @@ def test_general_path_keeps_a_one_way_coupled_crossing(top, points):
     assert np.all(np.diff(sweep.frequency[:, 1]) < 0.0)
 
 
-def test_crossing_exactly_on_a_sub_step_speed():
+@pytest.mark.parametrize("points", [101, 201, 401])
+def test_crossing_exactly_on_an_evaluated_speed(points):
     """x_alpha = 0, a = 1/4, steady, mu = 2, omega_h / omega_alpha = 1/2, r^2 = 1/8: pitch meets plunge at U = 1/(2 sqrt 2).
 
-    That speed is a quarter of the way through a step of the 101-point sweep to 4 sqrt(mu), i.e.
-    a sub-step speed of the refinement: the matrix is defective there and the perturbation
-    derivative meaningless, so the two branches' one-sided slopes are used. Plunge stays at
-    omega = 1/2 (1e-9) through and past the pitch divergence.
+    That speed is a quarter of the way through a step of the 101-point sweep to 4 sqrt(mu) (a
+    midpoint of the halving), and a grid speed of the finer sweeps: the two roots are equal there
+    and only their derivatives (the one-sided slopes of the double root) say which arrives along
+    which. Plunge stays at omega = 1/2 (1e-9) through the crossing and past the pitch divergence.
     """
     section = TypicalSection.from_nondimensional(mass_ratio=2.0, frequency_ratio=0.5, radius_of_gyration_squared=0.125,
                                                  elastic_axis=0.25, cg_offset=0.0, semichord=1.0, pitch_frequency=1.0, density=1.0)
-    sweep = eigen_sweep(Steady().system(section, 1.0), np.linspace(0.0, 4.0 * np.sqrt(2.0), 101))
-    assert sweep.frequency[:, 0] == pytest.approx(np.full(101, 0.5), rel=1e-9)
+    sweep = eigen_sweep(Steady().system(section, 1.0), np.linspace(0.0, 4.0 * np.sqrt(2.0), points))
+    assert sweep.frequency[:, 0] == pytest.approx(np.full(points, 0.5), rel=1e-9)
 
 
 def test_double_root_split_of_an_all_real_spectrum_is_complex():
@@ -129,3 +197,26 @@ def test_double_root_split_of_an_all_real_spectrum_is_complex():
         split = _split_double_roots(system, np.array([1.0]), np.array([[-1.0, -1.0]]), np.zeros((1, 2)))
     assert split[0, 0] == pytest.approx(np.conj(split[0, 1]), rel=1e-12)
     assert abs(split[0, 0].imag) == pytest.approx(np.sqrt(2.0 / SPLIT_STEP), rel=1e-3)
+
+
+def test_a_persistent_double_root_costs_no_halving():
+    """A free mode (k = 0, no aerodynamic stiffness on it) has lambda = 0 twice at every speed: one double root.
+
+    Roots within round-off of each other are one root for the gap, so no step is halved: the
+    solver is called for no midpoint.
+    """
+    zero, eye = np.zeros((2, 2)), np.eye(2)
+    a0 = np.block([[zero, eye], [-np.diag([0.0, 1.0]), zero]])
+    a2 = np.block([[zero, zero], [-np.diag([0.0, -0.5]), zero]])
+    system = PolynomialSystem(a0=a0, a1=np.zeros((4, 4)), a2=a2, dof_names=("free", "x"))
+    speeds = np.linspace(0.0, 1.0, 51)
+    values = np.linalg.eigvals(system.matrix(speeds))
+    slopes = np.zeros_like(values)
+    calls = []
+
+    def solve(at):
+        calls.append(at.size)
+        return np.linalg.eigvals(system.matrix(at)), np.zeros((at.size, 4), complex)
+
+    order = continue_branches(speeds, values, slopes, solve)
+    assert np.all(np.sort(order, axis=1) == np.arange(4)) and not calls
