@@ -82,6 +82,8 @@ class Sweep:
         and real at some speed; empty if no pair reaches the real axis.
     aperiodic_names : tuple of str
         Their labels, ``"<mode name>, aperiodic"``.
+    aperiodic_of : ndarray (n_aperiodic,) of int
+        For each aperiodic root, the index into ``modes`` of the mode it belongs to.
     """
 
     speeds: np.ndarray
@@ -92,6 +94,7 @@ class Sweep:
     dof_names: tuple[str, ...]
     aperiodic: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
     aperiodic_names: tuple[str, ...] = ()
+    aperiodic_of: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
     @property
     def mode_eigenvalues(self) -> np.ndarray:

@@ -60,7 +60,7 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
     values = np.take_along_axis(values, order, axis=1)
     shapes = np.take_along_axis(shapes, order[:, None, :], axis=2)
     modes, names = _reported_modes(values[0], shapes[0], content, system)
-    aperiodic, aperiodic_names = _aperiodic_partners(values, modes, names)
+    aperiodic, aperiodic_names, aperiodic_of = _aperiodic_partners(values, modes, names)
     return Sweep(
         speeds=speeds,
         eigenvalues=values,
@@ -70,6 +70,7 @@ def eigen_sweep(system: PolynomialSystem, speeds) -> Sweep:
         dof_names=system.dof_names,
         aperiodic=aperiodic,
         aperiodic_names=aperiodic_names,
+        aperiodic_of=aperiodic_of,
     )
 
 
@@ -236,7 +237,7 @@ def _reported_modes(values0: np.ndarray, shapes0: np.ndarray, content0: np.ndarr
 
 
 def _aperiodic_partners(values: np.ndarray, modes: np.ndarray, names: tuple[str, ...]):
-    """Branches (indices, names) that are the conjugate partner of a reported mode at the first speed
+    """Branches (indices, names, index of their mode) that are the conjugate partner of a reported mode at the first speed
     and real at some speed of the sweep.
 
     A conjugate pair that meets on the real axis splits into two real roots (at a divergence one
@@ -247,8 +248,8 @@ def _aperiodic_partners(values: np.ndarray, modes: np.ndarray, names: tuple[str,
     """
     first = values[0]
     reported = set(int(m) for m in modes)
-    out, labels = [], []
-    for mode, name in zip(modes, names):
+    out, labels, owner = [], [], []
+    for rank, (mode, name) in enumerate(zip(modes, names)):
         if first[mode].imag == 0.0:
             continue
         distance = np.abs(first - np.conj(first[mode]))
@@ -257,4 +258,5 @@ def _aperiodic_partners(values: np.ndarray, modes: np.ndarray, names: tuple[str,
         if distance[partner] <= DOUBLE_ROOT * np.max(np.abs(first)) and np.any(values[:, partner].imag == 0.0):
             out.append(partner)
             labels.append(f"{name}, aperiodic")
-    return np.array(out, dtype=int), tuple(labels)
+            owner.append(rank)
+    return np.array(out, dtype=int), tuple(labels), np.array(owner, dtype=int)
