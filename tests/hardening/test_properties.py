@@ -97,6 +97,9 @@ def test_no_crash_and_no_unexplained_nan(params, model):
     assert len(body) == result.sweep.speeds.size
     for row in body:
         for name, cell in zip(header, row):
+            root = name.rsplit(" ", 1)[0]
+            if cell == "" and ", aperiodic" in root and all(row[header.index(f"{root} {q}")] == "" for q in ("sigma_1_s", "omega_rad_s")):
+                continue  # an aperiodic root is shown only where it is real; where complex, its mode's columns show the pair
             if cell == "":
                 assert name.endswith(" g"), name
                 omega = row[header.index(name.replace(" g", " omega_rad_s"))]
