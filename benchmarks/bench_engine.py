@@ -4,7 +4,7 @@ Prints, for one quasi-steady section on the paper's 2,501-speed grid (0-250 m/s,
 
 * the paper's procedure: a Python loop assembling A(U) and calling ``numpy.linalg.eig`` per speed;
 * one batched ``numpy.linalg.eigvals`` call on the same 2,501 matrices (the floor);
-* wingflutter's tracked sweep (batched ``eig`` + correlation tracking);
+* wingflutter's tracked sweep (batched ``eigvals`` + continuation in U, every root a branch);
 * wingflutter's exact Routh-Hurwitz boundary and the refined full analysis;
 
 and the ratios the issue sets targets for: tracked sweep / batched eigvals (target <= 2) and

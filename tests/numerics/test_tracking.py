@@ -17,7 +17,7 @@ def _step(lam_from, lam_to, slope_from, slope_to, h):
     lam_from, lam_to = np.atleast_2d(np.asarray(lam_from, complex)), np.atleast_2d(np.asarray(lam_to, complex))
     start = (np.array([0.0]), lam_from, np.atleast_2d(np.asarray(slope_from, complex)), root_gaps(lam_from))
     end = (np.array([h]), lam_to, np.atleast_2d(np.asarray(slope_to, complex)), root_gaps(lam_to))
-    perm, accepted = decide(start, end)
+    perm, accepted, _ = decide(start, end)
     return perm[0].tolist(), bool(accepted[0])
 
 

@@ -81,10 +81,12 @@ def _z_and_slopes(fd: FrequencyDomainSystem, k: np.ndarray):
     """Z (n_k, n) with dZ/dk (n_k, n) by first-order perturbation, the branches' continuation data."""
     z, vec = _solve_z(fd, k)
     step = DIFF_STEP * k
-    dq = (fd.aero(k + step) - fd.aero(k - step)) / (2.0 * step)[:, None, None]
     c = 0.5 * fd.density * fd.reference_length**2
-    rate = c * (dq / (k * k)[:, None, None] - 2.0 * fd.aero(k) / (k**3)[:, None, None])
-    return z, eigenvalue_slopes(vec, np.linalg.solve(fd.stiffness, rate)), vec
+    # Overflow at extreme k only makes a slope unusable, which the continuation allows for.
+    with np.errstate(all="ignore"):
+        dq = (fd.aero(k + step) - fd.aero(k - step)) / (2.0 * step)[:, None, None]
+        rate = c * (dq / (k * k)[:, None, None] - 2.0 * fd.aero(k) / (k**3)[:, None, None])
+        return z, eigenvalue_slopes(vec, np.linalg.solve(fd.stiffness, rate)), vec
 
 
 @dataclass(frozen=True, kw_only=True)

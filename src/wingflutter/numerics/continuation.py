@@ -32,12 +32,17 @@ frequency k of the k method) moves. One rule decides every step :math:`p_k \to p
    is decided by the derivatives alone.
 4. **Otherwise halve** the step: the eigenvalues and derivatives at the midpoints of every
    rejected step come from one batched call, both halves are decided by the same rule, and the
-   halving recurses. It stops when a step is shorter than ``ROUND_OFF_STEP`` =
-   :math:`\sqrt\epsilon` times the largest :math:`|p|`: such a step moves a simple eigenvalue
-   by about :math:`\sqrt\epsilon|\lambda|`, the round-off of a nearly defective pair (the only
-   kind of step that is still ambiguous that short), so a shorter step cannot tell more. There
-   the optimal assignment stands: at an exceptional point (a complex pair meeting on the real
-   axis) which real root continues which member is decided by round-off.
+   halving recurses while it converges. A first-order prediction misses by :math:`O(h^2)`, so
+   each halving cuts a step's worst cost fourfold; a half whose worst cost is not below
+   ``CONVERGENCE`` = 1/2 of its parent step's is not helped by halving: its misses are round-off
+   (roots split by it, e.g. a multiple root of several identical lag states) or the square-root
+   branch point of an exceptional point (a complex pair meeting the real axis, where the miss
+   falls only like :math:`\sqrt h`). Halving stops, too, at steps shorter than
+   ``ROUND_OFF_STEP`` = :math:`\sqrt\epsilon` times the largest :math:`|p|`: such a step moves a
+   simple eigenvalue by about :math:`\sqrt\epsilon|\lambda|`, the round-off of a nearly
+   defective pair, so a shorter step cannot tell more. Where halving stops, the optimal
+   assignment stands; at an exceptional point which real root continues which member of the
+   pair is decided by round-off.
 
 Every step of the grid is decided at once, vectorised over steps; the per-step permutations are
 composed by a parallel prefix scan (:func:`compose_permutations`), so no Python loop runs per
@@ -50,6 +55,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 ACCEPT = 0.25
+CONVERGENCE = 0.5
 DOUBLE_ROOT = 1e-6
 ROUND_OFF_STEP = float(np.sqrt(np.finfo(float).eps))
 # Finite stand-in for the cost of a pairing whose prediction overflowed (an infinite derivative at
@@ -88,14 +94,16 @@ def continue_branches(params: np.ndarray, values: np.ndarray, slopes: np.ndarray
     return compose_permutations(_steps(*ends, solve, shortest))
 
 
-def _steps(start, end, solve, shortest: float) -> np.ndarray:
+def _steps(start, end, solve, shortest: float, parent=None) -> np.ndarray:
     """Permutations (K, n) of K steps, each end a tuple (p (K,), values, slopes, gaps (K, n)).
 
-    Rejected steps longer than twice ``shortest`` are split at their midpoints; both halves of
-    all of them are decided together, recursively, and composed.
+    A rejected step is split at its midpoint if it is longer than twice ``shortest`` and its
+    worst cost is below ``CONVERGENCE`` times that of the step it is a half of (``parent``, (K,));
+    both halves of all of them are decided together, recursively, and composed.
     """
-    perm, accepted = decide(start, end)
-    split = np.flatnonzero(~accepted & (np.abs(end[0] - start[0]) > 2.0 * shortest))
+    perm, accepted, worst = decide(start, end)
+    converging = np.ones(perm.shape[0], dtype=bool) if parent is None else worst < CONVERGENCE * parent
+    split = np.flatnonzero(~accepted & converging & (np.abs(end[0] - start[0]) > 2.0 * shortest))
     if split.size:
         at = 0.5 * (start[0][split] + end[0][split])
         lam, rate = solve(at)
@@ -103,7 +111,7 @@ def _steps(start, end, solve, shortest: float) -> np.ndarray:
         # sub-steps 0..K-1 run from the starts to the midpoints, K..2K-1 on to the ends
         starts = tuple(np.concatenate([x[split], m]) for x, m in zip(start, middle))
         ends = tuple(np.concatenate([m, x[split]]) for m, x in zip(middle, end))
-        halves = _steps(starts, ends, solve, shortest)
+        halves = _steps(starts, ends, solve, shortest, np.tile(worst[split], 2))
         perm[split] = np.take_along_axis(halves[split.size :], halves[: split.size], axis=1)
     return perm
 
@@ -122,6 +130,8 @@ def decide(start, end) -> tuple[np.ndarray, np.ndarray]:
         Root i at the start continues as root ``perm[k, i]`` at the end: the optimal assignment.
     accepted : ndarray (K,) of bool
         Every chosen cost is below ``ACCEPT`` times the gap of its root at both ends.
+    worst : ndarray (K,)
+        The largest chosen cost of each step.
     """
     p0, lam0, rate0, gap0 = start
     p1, lam1, rate1, gap1 = end
@@ -135,7 +145,7 @@ def decide(start, end) -> tuple[np.ndarray, np.ndarray]:
     perm = _assign(cost)
     chosen = np.take_along_axis(cost, perm[..., None], axis=-1)[..., 0]
     gap = np.minimum(gap0, np.take_along_axis(gap1, perm, axis=-1))
-    return perm, np.all(chosen < ACCEPT * gap, axis=-1)
+    return perm, np.all(chosen < ACCEPT * gap, axis=-1), np.max(chosen, axis=-1)
 
 
 def root_gaps(values: np.ndarray) -> np.ndarray:
