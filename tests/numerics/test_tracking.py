@@ -220,3 +220,27 @@ def test_a_persistent_double_root_costs_no_halving():
 
     order = continue_branches(speeds, values, slopes, solve)
     assert np.all(np.sort(order, axis=1) == np.arange(4)) and not calls
+
+
+def test_a_multiple_root_split_by_round_off_is_not_halved_without_end():
+    """A 3x3 Jordan block, lambda = -1 - U three times, split by round-off by about eps^(1/3) (above DOUBLE_ROOT).
+
+    The misses are round-off too and do not fall when a step is halved, so halving stops after a
+    level or two (halving every half down to the round-off length takes some 10^6 midpoints here).
+    """
+    rotation, _ = np.linalg.qr(np.array([[1.0, 2.0, 3.0], [0.5, -1.0, 2.0], [2.0, 0.25, -1.0]]))
+    jordan = rotation @ (-np.eye(3) + np.diag([1.0, 1.0], 1)) @ rotation.T
+    speeds = np.linspace(0.0, 1.0, 11)
+    calls = []
+
+    def solve(at):
+        calls.append(at.size)
+        values, right = np.linalg.eig(jordan - at[:, None, None] * np.eye(3))
+        return values, eigenvalue_slopes(right, -np.broadcast_to(np.eye(3), (at.size, 3, 3)))
+
+    values, slopes = solve(speeds)
+    assert np.min(root_gaps(values)) < 1e-3  # split by round-off, not exactly equal
+    calls.clear()
+    order = continue_branches(speeds, values, slopes, solve)
+    assert np.all(np.sort(order, axis=1) == np.arange(3))
+    assert sum(calls) <= 4 * (speeds.size - 1)

@@ -26,8 +26,9 @@ frequency k of the k method) moves. One rule decides every step :math:`p_k \to p
    prediction lies within a quarter gap of its match and at least three quarters of a gap from
    every other root, so no other pairing is close; for a wrong pairing to pass, the true
    prediction error would have to exceed the accepted one threefold. Roots closer than
-   ``DOUBLE_ROOT`` times the largest :math:`|\lambda|` are one double root to round-off (a
-   defective pair is split by about :math:`\sqrt\epsilon` relative); their gap is measured to
+   ``DOUBLE_ROOT`` = :math:`10^{-6}` times the largest :math:`|\lambda|` are one double root to
+   round-off (a defective pair is split by about :math:`\sqrt\epsilon \approx 1.5\cdot10^{-8}`
+   relative, times the conditioning of the matrix, hence the margin); their gap is measured to
    the nearest root outside the pair, and which of the two equal values continues which branch
    is decided by the derivatives alone.
 4. **Otherwise halve** the step: the eigenvalues and derivatives at the midpoints of every
