@@ -1,7 +1,8 @@
 """Exact stability boundaries: the reduced-time bialternate pencil against the quadratic route.
 
 Both routes are exact, so their flutter speeds must agree to the round-off of the eigenvalue
-solvers (1e-8 relative is far above it and far below any engineering use); the reduced-time
+solvers: 1e-8 relative, or the first-order uncertainty of the crossing from the condition
+number of its eigenvalue where that is larger (an ill-conditioned lag-state matrix); the reduced-time
 matrices must reproduce the eigenvalues of A(U)/U to round-off.
 """
 
@@ -11,12 +12,14 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from hp_case import HP
 from spectra import spectrum_distance
 from wingflutter import QuasiSteady, TypicalSection
 from wingflutter.aero.finite_state import Jones, Peters
 from wingflutter.aero.strip import StripJones, StripQuasiSteady
+from wingflutter.core.tolerances import Tolerances
 from wingflutter.numerics.boundary import bialternate_sum, kronecker_flutter_speeds, reduced_time_form
 from wingflutter.geometry import RectangularPlanform, TrapezoidalPlanform
 from wingflutter.structure.wing_model import Wing
@@ -72,9 +75,25 @@ def test_reduced_pencil_and_companion_route_give_the_same_flutter_points(name):
     companion = [p for p in companion if p[0] < 1e4]
     assert reduced and len(reduced) == len(companion)
     for (u1, w1), (u2, w2) in zip(reduced, companion):
-        assert u1 == pytest.approx(u2, rel=1e-8) and w1 == pytest.approx(w2, rel=1e-8)
+        rel = max(1e-8, crossing_round_off(system, u1, w1))
+        assert u1 == pytest.approx(u2, rel=rel) and w1 == pytest.approx(w2, rel=rel)
         lam = np.linalg.eigvals(system.matrix(u1))
         assert np.min(np.abs(lam - 1j * w1)) <= 1e-7 * np.max(np.abs(lam))
+
+
+def crossing_round_off(system, u, omega) -> float:
+    """First-order relative uncertainty of a crossing speed from the round-off of its eigenvalue.
+
+    The eigenvalue is computed to eps |A| kappa (kappa its condition number, from the left and right
+    eigenvectors), which moves the zero of its real part by that over U |Re d lambda/dU|. The
+    10-state Peters inflow matrix has kappa = 2e5 at flutter, so its crossing is defined to 1e-5 only.
+    """
+    values, left, right = scipy.linalg.eig(system.matrix(u), left=True, right=True)
+    j = int(np.argmin(np.abs(values - 1j * omega)))
+    w, v = left[:, j], right[:, j]
+    kappa = np.linalg.norm(w) * np.linalg.norm(v) / abs(w.conj() @ v)
+    slope = (w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v)
+    return float(np.finfo(float).eps * np.linalg.norm(system.matrix(u), 2) * kappa / abs(u * slope.real))
 
 
 def test_system_without_reduced_form_uses_the_companion_route():
@@ -89,13 +108,13 @@ def test_system_without_reduced_form_uses_the_companion_route():
 
 
 def test_numerically_singular_pencil_falls_back_or_refuses(monkeypatch):
-    """Below MIN_RCOND small systems take the quadratic route; large ones refuse rather than guess."""
+    """Below Tolerances.singular small systems take the quadratic route; large ones refuse rather than guess."""
     from wingflutter.numerics import boundary
 
     system = SYSTEMS["jones section"]()
     expected = kronecker_flutter_speeds(system)
-    monkeypatch.setattr(boundary, "MIN_RCOND", 1.0)
-    assert np.ravel(kronecker_flutter_speeds(system)) == pytest.approx(np.ravel(expected), rel=1e-10)
+    everything_singular = Tolerances(singular=1.0)
+    assert np.ravel(kronecker_flutter_speeds(system, tolerances=everything_singular)) == pytest.approx(np.ravel(expected), rel=1e-10)
     monkeypatch.setattr(boundary, "MAX_COMPANION_STATES", 4)
     with pytest.raises(ValueError, match="numerically singular"):
-        kronecker_flutter_speeds(system)
+        kronecker_flutter_speeds(system, tolerances=everything_singular)

@@ -1,31 +1,24 @@
 """Damping crossings, frequency coalescence and divergence on a tracked sweep.
 
-A *crossing* is a speed at which the real part :math:`\\sigma` of a tracked branch changes sign.
-Each crossing found between two grid speeds is refined by Brent's method to a relative
-tolerance of 1e-10, so the reported speed does not depend on the grid. For damped systems the
-root function is :math:`\\sigma(U)` of the branch; for undamped systems (steady aerodynamics)
-:math:`\\sigma` is identically zero up to flutter and grows like :math:`\\sqrt{U - U_F}` after it,
-so the root function is instead the discriminant :math:`(z_1 - z_2)^2` of the two coalescing
-roots :math:`z = s^2` of :math:`\\det(K(U) + zM) = 0`, which is smooth through the coalescence.
-
-A branch counts as unstable where :math:`\\sigma > \\epsilon |\\lambda|_{max}` with
-:math:`\\epsilon = 10^{-9}`, far above round-off and far below any physical damping.
+A *crossing* is a speed at which the real part :math:`\\sigma` of a tracked branch changes sign:
+where the branch changes :func:`~wingflutter.core.tolerances.is_unstable` between two grid
+speeds, :func:`~wingflutter.numerics.boundary.refine_crossing` finds it to round-off, so the
+speed does not depend on the grid. Where the exact boundary of the system is known
+(:mod:`wingflutter.numerics.boundary`) the crossings are its points, matched to the branches of
+the sweep (:func:`on_boundary`): the sweep names the branch and is the cross-check.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import minimize_scalar
 
-from wingflutter.numerics.boundary import divergence_speeds
 from wingflutter.core.state_space import PolynomialSystem
 from wingflutter.core.sweep import Sweep
-
-UNSTABLE_TOL = 1e-9
-REFINE_RTOL = 1e-10
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, Tolerances, eigenvalue_scale, is_real_root, is_unstable
+from wingflutter.numerics.boundary import TINY, BoundaryPoint, refine_crossing
 
 
 @dataclass(frozen=True)
@@ -45,6 +38,11 @@ class Crossing:
         +1 destabilising, -1 re-stabilising.
     kind : str
         ``"flutter"`` (oscillatory) or ``"divergence"`` (real eigenvalue through zero).
+    sweep_speed : float or None
+        U [m/s] of the same crossing refined on the sweep alone, where ``speed`` is an exact
+        boundary point (the cross-check of the two routes); None where the sweep has no sign
+        change for it (a flutter region narrower than one grid step), and equal to ``speed``
+        where there is no exact boundary.
     """
 
     speed: float
@@ -53,140 +51,52 @@ class Crossing:
     mode_name: str
     direction: int
     kind: str
+    sweep_speed: float | None = None
 
 
-def _unstable_mask(sweep: Sweep) -> np.ndarray:
-    lam = sweep.eigenvalues
-    scale = np.max(np.abs(lam), axis=1, keepdims=True)
-    return lam.real > UNSTABLE_TOL * np.where(scale > 0, scale, 1.0)
-
-
-def _nearest_eigenvalue(system: PolynomialSystem, speed: float, guess: complex) -> complex:
-    lam = np.linalg.eigvals(system.matrix(speed))
-    return complex(lam[np.argmin(np.abs(lam - guess))])
-
-
-def _refine_damped(system: PolynomialSystem, sweep: Sweep, branch: int, k: int) -> tuple[float, complex]:
-    u0, u1 = sweep.speeds[k], sweep.speeds[k + 1]
-    l0, l1 = sweep.eigenvalues[k, branch], sweep.eigenvalues[k + 1, branch]
-
-    def guess(u):
-        t = (u - u0) / (u1 - u0)
-        return l0 + t * (l1 - l0)
-
-    def sigma(u):
-        if u == u0:
-            return l0.real
-        if u == u1:
-            return l1.real
-        return _nearest_eigenvalue(system, u, guess(u)).real
-
-    if u0 == 0.0 and l1.real > 0.0 and abs(l0.real) <= UNSTABLE_TOL * max(float(np.max(np.abs(sweep.eigenvalues[k]))), 1e-300):
-        # In still air the structure is undamped, so sigma(0) is round-off of either sign: a
-        # branch unstable at the next speed is unstable from U -> 0+, and its crossing is U = 0
-        # whatever that round-off says (else brentq would land on it, at ~1e-5 b omega_alpha).
-        return 0.0, l0
-    if sigma(u0) == 0.0 or np.sign(sigma(u0)) == np.sign(sigma(u1)):
-        # sigma is exactly zero before an undamped system's divergence, so u0 is no root then.
-        return _refine_threshold(system, u0, u1, l0, l1, guess)
-    root = brentq(sigma, u0, u1, xtol=REFINE_RTOL * max(u1, 1e-12), rtol=4 * np.finfo(float).eps)
-    return float(root), _nearest_eigenvalue(system, root, guess(root))
-
-
-def _refine_threshold(system, u0, u1, l0, l1, guess) -> tuple[float, complex]:
-    """Crossing of the instability threshold itself, sigma = UNSTABLE_TOL |lambda|_max.
-
-    Used where the stability mask changes inside a step but the sign of sigma does not: a
-    crossing exactly on a grid speed (sigma at round-off level there), or a double root that
-    splits like sqrt(U - U_c) (a divergence of an even characteristic polynomial), whose
-    round-off real part at U_c already exceeds the threshold. The threshold is 1e-9 relative, so
-    the root found is within about 1e-9 of the true crossing.
-    """
-
-    def excess(u):
-        lam = np.linalg.eigvals(system.matrix(u))
-        near = lam[np.argmin(np.abs(lam - guess(u)))]
-        return near.real - UNSTABLE_TOL * np.max(np.abs(lam))
-
-    e0, e1 = excess(u0), excess(u1)
-    if e0 == 0.0 or np.sign(e0) == np.sign(e1):
-        return (float(u0), l0) if e0 == 0.0 else (float(u1), l1)
-    root = brentq(excess, u0, u1, xtol=REFINE_RTOL * max(u1, 1e-12), rtol=4 * np.finfo(float).eps)
-    # One secant step from the threshold root towards sigma = 0, with the unstable end of the
-    # step: exact for a crossing linear in U (one that merely sits on a grid speed, offset
-    # UNSTABLE_TOL |lambda| / slope from the threshold root), negligible for a sqrt-type split.
-    s_root = _nearest_eigenvalue(system, root, guess(root)).real
-    far, s_far = (u1, l1.real) if e1 > 0 else (u0, l0.real)
-    if s_far != s_root:
-        root = float(np.clip(root - s_root * (far - root) / (s_far - s_root), u0, u1))
-    return float(root), _nearest_eigenvalue(system, root, guess(root))
-
-
-def _refine_undamped(system: PolynomialSystem, sweep: Sweep, branch: int, k: int) -> tuple[float, complex]:
-    form = system.second_order
-    u0, u1 = sweep.speeds[k], sweep.speeds[k + 1]
-    target = -(sweep.eigenvalues[k + 1, branch].imag ** 2)
-
-    def disc(u):
-        z = scipy.linalg.eigvals(-(form.stiffness + u * u * form.aero_stiffness), form.mass)
-        z = z[np.argsort(np.abs(z - target))[:2]]
-        return float(((z[0] - z[1]) ** 2).real)
-
-    d0, d1 = disc(u0), disc(u1)
-    if d0 == 0.0 or np.sign(d0) == np.sign(d1):
-        # No sign change inside the step: the coalescence sits on the grid speed nearer to it.
-        root = float(u0 if abs(d0) <= abs(d1) else u1)
-    else:
-        root = brentq(disc, u0, u1, xtol=REFINE_RTOL * max(u1, 1e-12), rtol=4 * np.finfo(float).eps)
-    z = scipy.linalg.eigvals(-(form.stiffness + root * root * form.aero_stiffness), form.mass)
-    # At the coalescence the two nearest roots split like sqrt(U - U_F); their mean is smooth.
-    z = z[np.argsort(np.abs(z - target))[:2]].mean()
-    return float(root), complex(0.0, np.sqrt(max(-z.real, 0.0)))
-
-
-def find_crossings(system: PolynomialSystem, sweep: Sweep) -> list[Crossing]:
+def find_crossings(system: PolynomialSystem, sweep: Sweep, tolerances: Tolerances = DEFAULT_TOLERANCES) -> list[Crossing]:
     """Every refined damping sign change of every branch in the sweep, ascending in speed.
 
-    Conjugate partners of reported modes are skipped (they cross at the same speed); real
-    branches crossing zero are reported with ``kind="divergence"``.
+    Conjugate partners of reported modes are skipped (they cross at the same speed); a crossing
+    whose root is real there (:func:`~wingflutter.core.tolerances.is_real_root`) is a
+    ``"divergence"``.
     """
-    unstable = _unstable_mask(sweep)
-    reported = {int(j): i for i, j in enumerate(sweep.modes)}
+    unstable = is_unstable(sweep.eigenvalues, tolerances)
     lam = sweep.eigenvalues
-    divergence = None
     out: list[Crossing] = []
     for branch in range(lam.shape[1]):
-        changes = np.flatnonzero(unstable[1:, branch] != unstable[:-1, branch])
-        for k in changes:
+        for k in np.flatnonzero(unstable[1:, branch] != unstable[:-1, branch]):
             changed = unstable[k + 1] != unstable[k]
-            if _is_conjugate_partner(lam[k + 1, branch], lam[k + 1], sweep.modes, branch, changed):
+            if _is_conjugate_partner(lam[k + 1, branch], lam[k + 1], sweep.modes, branch, tolerances, changed):
                 continue
-            direction = 1 if unstable[k + 1, branch] else -1
-            oscillatory = abs(lam[k + 1, branch].imag) > UNSTABLE_TOL * np.max(np.abs(lam[k + 1]))
-            exact = np.empty(0)
-            if not oscillatory:
-                # A real root crosses zero exactly where det A(U) = 0, known in closed form.
-                divergence = divergence_speeds(system) if divergence is None else divergence
-                exact = divergence[(divergence >= sweep.speeds[k]) & (divergence <= sweep.speeds[k + 1])]
-            if exact.size:
-                speed, value = float(exact[0]), 0j
-            elif system.undamped and oscillatory and system.second_order is not None:
-                speed, value = _refine_undamped(system, sweep, branch, k)
-            else:
-                speed, value = _refine_damped(system, sweep, branch, k)
+            speed, value = refine_crossing(system, sweep.speeds[k], sweep.speeds[k + 1], _interpolated(sweep, branch, k), tolerances)
             # The kind is read at the refined root, not at the next grid speed: a real root that
             # crosses zero and pairs up with another within the same step is still a divergence.
-            # A frequency below 1e-3 of the largest |lambda| there is the round-off of a root
-            # through zero (it scales like sqrt(eps)), not an oscillation.
-            kind = "flutter" if abs(value.imag) > 1e-3 * np.max(np.abs(lam[k + 1])) else "divergence"
-            mode = reported.get(branch, -1)
-            name = sweep.mode_names[mode] if mode >= 0 else f"branch {branch}"
-            out.append(Crossing(speed, abs(value.imag) if kind == "flutter" else 0.0, mode, name, direction, kind))
+            real = bool(is_real_root(np.append(np.linalg.eigvals(system.matrix(speed)), value), tolerances)[-1])
+            mode, name = _branch_name(sweep, branch)
+            direction = 1 if unstable[k + 1, branch] else -1
+            kind = "divergence" if real else "flutter"
+            out.append(Crossing(speed, 0.0 if real else abs(value.imag), mode, name, direction, kind, speed))
     out.sort(key=lambda c: (c.speed, c.mode))
-    return _dedupe(out)
+    return _dedupe(out, tolerances)
 
 
-def _is_conjugate_partner(value: complex, row: np.ndarray, modes: np.ndarray, branch: int, changed=None) -> bool:
+def _interpolated(sweep: Sweep, branch: int, k: int):
+    """The branch's eigenvalue [1/s] interpolated linearly in U inside grid step k."""
+    u0, u1 = sweep.speeds[k], sweep.speeds[k + 1]
+    l0, l1 = sweep.eigenvalues[k, branch], sweep.eigenvalues[k + 1, branch]
+    return lambda u: l0 + (u - u0) / (u1 - u0) * (l1 - l0)
+
+
+def _branch_name(sweep: Sweep, branch: int) -> tuple[int, str]:
+    """(index into the reported modes or -1, name) of a branch."""
+    reported = {int(j): i for i, j in enumerate(sweep.modes)}
+    mode = reported.get(branch, -1)
+    return mode, sweep.mode_names[mode] if mode >= 0 else f"branch {branch}"
+
+
+def _is_conjugate_partner(value: complex, row: np.ndarray, modes: np.ndarray, branch: int, tolerances: Tolerances,
+                          changed=None) -> bool:
     """True if this branch mirrors (complex conjugate) another branch of the row that reports the crossing.
 
     With ``changed`` (which branches change stability in this step), the mirror must change too:
@@ -195,13 +105,13 @@ def _is_conjugate_partner(value: complex, row: np.ndarray, modes: np.ndarray, br
     one reports; of two members alike (both reported, or both unreported after real roots born
     from different modes pair up again) the upper one does.
     """
-    scale = max(abs(value), 1e-300)
-    if abs(value.imag) <= UNSTABLE_TOL * scale:
+    scale = float(eigenvalue_scale(row)[0])
+    if abs(value.imag) <= tolerances.real_root * scale:
         return False
     mirror = np.abs(row - np.conj(value))
     mirror[branch] = np.inf
     j = int(np.argmin(mirror))
-    if not (mirror[j] <= 1e-6 * scale and (changed is None or changed[j])):
+    if not (mirror[j] <= tolerances.real_root * scale and (changed is None or changed[j])):
         return False
     reported = set(int(m) for m in modes)
     if (branch in reported) != (j in reported):
@@ -209,12 +119,13 @@ def _is_conjugate_partner(value: complex, row: np.ndarray, modes: np.ndarray, br
     return value.imag < 0.0
 
 
-def _dedupe(crossings: list[Crossing]) -> list[Crossing]:
-    """Merge the divergence crossings of the two real branches born from one pair."""
+def _dedupe(crossings: list[Crossing], tolerances: Tolerances) -> list[Crossing]:
+    """Merge the divergence crossings of the two real branches born from one pair (the reported one stays)."""
     out: list[Crossing] = []
     for c in crossings:
         prev = out[-1] if out else None
-        if prev is not None and c.kind == prev.kind == "divergence" and abs(c.speed - prev.speed) <= 1e-6 * max(c.speed, 1.0):
+        if (prev is not None and c.kind == prev.kind == "divergence"
+                and abs(c.speed - prev.speed) <= tolerances.cross_check * max(abs(c.speed), abs(prev.speed))):
             if prev.mode < 0 <= c.mode:
                 out[-1] = c
             continue
@@ -222,9 +133,110 @@ def _dedupe(crossings: list[Crossing]) -> list[Crossing]:
     return out
 
 
-def unstable_at_start(sweep: Sweep) -> bool:
-    """True if a branch is already unstable at the second grid speed (instability from U -> 0+)."""
-    return bool(sweep.speeds[0] == 0.0 and sweep.speeds.size > 1 and np.any(_unstable_mask(sweep)[1]))
+def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds, tolerances: Tolerances = DEFAULT_TOLERANCES
+                ) -> tuple[list[Crossing], list[str]]:
+    """The crossings at the exact boundary points, matched to the branches of the sweep, and notes.
+
+    Parameters
+    ----------
+    system, sweep
+        The system and its tracked sweep.
+    crossings : sequence of Crossing
+        The refined sweep crossings (:func:`find_crossings`).
+    points : sequence of BoundaryPoint
+        Every exact boundary point of ``system`` (touching ones included).
+    kinds : set of str
+        The kinds (``"flutter"``, ``"divergence"``) for which ``points`` is complete.
+    tolerances : Tolerances
+
+    Returns
+    -------
+    crossings : list of Crossing
+        Each sweep crossing of a kind in ``kinds`` takes the speed (and flutter frequency) of the
+        exact point of its kind nearest to it inside its grid step, keeping its own speed as
+        ``sweep_speed``; an onset at U = 0 from a branch neutral there (an undamped structure in
+        still air) is exactly U = 0. An exact point with no sweep crossing and a nonzero
+        direction (a flutter region narrower than one grid step) is a crossing of the branch
+        nearest its neutral root.
+    notes : list of str
+        A note for every sweep crossing that has no exact point or lies farther than
+        ``tolerances.cross_check`` (relative) from it, and one for the flutter regions that the
+        grid stepped over.
+    """
+    speeds = sweep.speeds
+    out, notes, used = [], [], set()
+    for c in crossings:
+        if c.kind not in kinds:
+            out.append(c)
+            continue
+        k = min(max(int(np.searchsorted(speeds, c.sweep_speed, side="right")) - 1, 0), speeds.size - 2)
+        if _onset_from_still_air(sweep, c, k, tolerances):
+            out.append(replace(c, speed=0.0, frequency=abs(float(sweep.eigenvalues[0, _branch_of(sweep, c)].imag))))
+            continue
+        slack = tolerances.cross_check * speeds[k + 1]
+        near = [i for i, p in enumerate(points) if p.kind == c.kind and speeds[k] - slack <= p.speed <= speeds[k + 1] + slack]
+        if not near:
+            out.append(c)
+            notes.append(f"the sweep's {c.kind} crossing of {c.mode_name} at U = {c.speed:.9g} m/s has no exact boundary "
+                         "point in its grid step; it is reported as refined on the sweep")
+            continue
+        i = min(near, key=lambda i: abs(points[i].speed - c.sweep_speed))
+        used.add(i)
+        p = points[i]
+        if abs(p.speed - c.sweep_speed) > tolerances.cross_check * p.speed:
+            notes.append(f"the sweep's {c.kind} crossing of {c.mode_name} at U = {c.sweep_speed:.9g} m/s differs from the exact "
+                         f"boundary point {p.speed:.9g} m/s by more than {tolerances.cross_check:.1e} (relative)")
+        out.append(replace(c, speed=p.speed, frequency=p.frequency if c.kind == "flutter" else 0.0))
+    missed = [p for i, p in enumerate(points) if i not in used and p.kind in kinds and p.direction != 0
+              and speeds[0] < p.speed < speeds[-1]]
+    out += [_unresolved_crossing(system, sweep, p, tolerances) for p in missed]
+    if any(p.kind == "flutter" for p in missed):
+        regions = ", ".join(f"{p.speed:.6g}" for p in missed if p.kind == "flutter")
+        notes.append(f"the grid (step {np.max(np.diff(speeds)):.6g} m/s) stepped over a flutter region narrower than one step; "
+                     f"its exact boundary points (U = {regions} m/s) are reported as crossings")
+    out.sort(key=lambda c: (c.speed, c.mode))
+    return _dedupe(out, tolerances), notes
+
+
+def _branch_of(sweep: Sweep, crossing: Crossing) -> int:
+    """Column of the sweep of a crossing's branch."""
+    if crossing.mode >= 0:
+        return int(sweep.modes[crossing.mode])
+    return int(crossing.mode_name.removeprefix("branch "))
+
+
+def _onset_from_still_air(sweep: Sweep, crossing: Crossing, k: int, tolerances: Tolerances) -> bool:
+    """True for a destabilising crossing in the first step from U = 0 of a branch neutral at U = 0.
+
+    In still air an undamped structure has sigma = 0 exactly, so such a branch is unstable from
+    U -> 0+: its crossing is U = 0, whatever the round-off of sigma(0) or the growth law after it.
+    """
+    if k != 0 or sweep.speeds[0] != 0.0 or crossing.direction < 0:
+        return False
+    row = sweep.eigenvalues[0]
+    return abs(row[_branch_of(sweep, crossing)].real) <= tolerances.unstable * float(eigenvalue_scale(row)[0])
+
+
+def _unresolved_crossing(system: PolynomialSystem, sweep: Sweep, point: BoundaryPoint, tolerances: Tolerances) -> Crossing:
+    """The crossing at an exact boundary point that no grid step resolves, named after its branch.
+
+    The branch is the sweep branch whose value interpolated to the point is nearest the root of
+    A(U) nearest i omega there (upper half plane first, so that a reported mode names it).
+    """
+    lam = np.linalg.eigvals(system.matrix(point.speed))
+    root = lam[np.argmin(np.abs(lam - 1j * point.frequency))]
+    speeds = sweep.speeds
+    k = min(max(int(np.searchsorted(speeds, point.speed, side="right")) - 1, 0), speeds.size - 2)
+    t = (point.speed - speeds[k]) / (speeds[k + 1] - speeds[k])
+    row = sweep.eigenvalues[k] + t * (sweep.eigenvalues[k + 1] - sweep.eigenvalues[k])
+    distance = np.abs(row - root) + np.where(row.imag < 0.0, np.inf if point.kind == "flutter" else 0.0, 0.0)
+    mode, name = _branch_name(sweep, int(np.argmin(distance)))
+    return Crossing(point.speed, point.frequency, mode, name, point.direction, point.kind, None)
+
+
+def unstable_at_start(sweep: Sweep, tolerances: Tolerances = DEFAULT_TOLERANCES) -> bool:
+    """True if a branch is already unstable at the second grid speed of a sweep from U = 0 (instability from U -> 0+)."""
+    return bool(sweep.speeds[0] == 0.0 and sweep.speeds.size > 1 and np.any(is_unstable(sweep.eigenvalues[1], tolerances)))
 
 
 @dataclass(frozen=True)
@@ -249,7 +261,7 @@ class Coalescence:
     modes: tuple[int, int]
 
 
-def closest_approach(sweep: Sweep, mode: int | None = None) -> Coalescence | None:
+def closest_approach(sweep: Sweep, mode: int | None = None, tolerances: Tolerances = DEFAULT_TOLERANCES) -> Coalescence | None:
     """Frequency coalescence of the reported modes (or of ``mode`` and its nearest neighbour).
 
     The grid minimum of the frequency separation is refined by a parabola through its
@@ -261,13 +273,14 @@ def closest_approach(sweep: Sweep, mode: int | None = None) -> Coalescence | Non
         return None
     pairs = [(i, j) for i in range(n_modes) for j in range(i + 1, n_modes) if mode is None or mode in (i, j)]
     best = None
-    scale = max(float(np.max(freq)), 1e-300)
+    scale = max(float(np.max(freq)), TINY)
     for i, j in pairs:
         mean = 0.5 * (freq[:, i] + freq[:, j])
-        both = (freq[:, i] > 1e-6 * scale) & (freq[:, j] > 1e-6 * scale)
+        # Both oscillatory (a real root has no frequency to coalesce).
+        both = (freq[:, i] > tolerances.real_root * scale) & (freq[:, j] > tolerances.real_root * scale)
         # Two tracked branches that are one conjugate pair are a single mode, not a coalescence.
         lam = sweep.mode_eigenvalues
-        both &= np.abs(lam[:, i] - np.conj(lam[:, j])) > 1e-9 * scale
+        both &= np.abs(lam[:, i] - np.conj(lam[:, j])) > tolerances.real_root * scale
         if not np.any(both):
             continue
         rel = np.where(both, np.abs(freq[:, i] - freq[:, j]) / np.where(both, mean, 1.0), np.inf)

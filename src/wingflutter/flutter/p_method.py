@@ -1,24 +1,28 @@
 """The p-method: exact eigenvalues of the state-space system at every speed.
 
-Applies to every model with a state-space form (steady, quasi-steady, finite-state). The
-tracked sweep gives the V-g / V-f diagrams; each damping crossing is refined by root finding;
-the exact boundary (Routh-Hurwitz or bialternate sum, :mod:`wingflutter.numerics.boundary`) is
-computed beside it and must agree with the refined sweep. Where the grid steps over a flutter
-region narrower than one step, speeds bracketing the exact boundary points are added to the
-grid, so the sweep resolves it too (and the result says so in its notes).
+Applies to every model with a state-space form (steady, quasi-steady, finite-state). The flutter
+and divergence speeds come from the exact boundary of :mod:`wingflutter.numerics.boundary`: the
+closed Routh-Hurwitz form for two degrees of freedom, the bialternate pencil for larger damped
+systems, det A(U) = 0 for divergence. The tracked sweep names the modes, draws the V-g / V-f
+curves and checks the boundary: each of its stability changes is refined on its own and matched
+to the exact point in its grid step; a disagreement beyond ``Tolerances.cross_check`` becomes a
+note of the result. No grid points are inserted to make the sweep agree with the boundary: an
+exact point that no grid step resolves (a flutter region narrower than one step) is reported as
+a crossing of the branch nearest its neutral root.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from wingflutter.numerics.boundary import divergence_speeds, exact_boundary, first_flutter_speed_2dof
-from wingflutter.flutter.detection import Coalescence, closest_approach, find_crossings, unstable_at_start
+from wingflutter.core.tolerances import Tolerances, is_real_root, is_unstable
+from wingflutter.flutter.detection import Coalescence, closest_approach, find_crossings, on_boundary, unstable_at_start
 from wingflutter.flutter.result import FlutterResult, humps_from, reference_of
+from wingflutter.numerics.boundary import (divergence_points, divergence_speeds, exact_boundary, first_flutter_speed_2dof,
+                                           singular_at_every_speed)
 from wingflutter.numerics.eigen_sweep import eigen_sweep
-
 
 # The bialternate-sum boundary solves a generalised eigenproblem of size n(n-1); past this many
 # states it costs more than the sweep it checks, so the refined sweep stands alone.
@@ -27,7 +31,15 @@ MAX_EXACT_STATES = 40
 
 @dataclass(frozen=True, kw_only=True)
 class PMethod:
-    """p-method eigen sweep with exact refinement (no options)."""
+    """p-method eigen sweep with the exact boundary.
+
+    Parameters
+    ----------
+    tolerances : Tolerances
+        Every relative tolerance of detection, refinement and the exact boundary.
+    """
+
+    tolerances: Tolerances = field(default_factory=Tolerances)
 
     name = "p"
 
@@ -45,25 +57,35 @@ class PMethod:
         flow : Flow
         classifier : Classifier
         """
+        tol = self.tolerances
         system = aero.system(structure, flow.density)
+        sweep = eigen_sweep(system, flow.grid.speeds())
+        sweep_crossings = find_crossings(system, sweep, tol)
         exact = _exact_flutter(system, flow)
-        sweep, crossings, notes = _resolved_sweep(system, flow, exact)
-        from_zero = unstable_at_start(sweep)
+        points, kinds, notes = _exact_points(system, exact, tol)
+        crossings, matching_notes = on_boundary(system, sweep, sweep_crossings, points, kinds, tol)
+        notes += matching_notes
+        if exact is None and "flutter" in kinds:
+            exact = _first_destabilising(points, flow)
         flutter = [c for c in crossings if c.kind == "flutter" and c.direction > 0]
         first = flutter[0] if flutter else None
+        from_zero = _unstable_from_zero(system, sweep, exact, tol)
         speed = frequency = mode_name = None
-        if from_zero or (_unstable_at_envelope_start(sweep) and (first is None or first.speed > sweep.speeds[0])):
-            speed, frequency, mode_name, note = _unstable_start(sweep, from_zero)
+        mode_index = None if first is None else first.mode
+        start = float(sweep.speeds[0])
+        if from_zero or (start > 0.0 and _oscillatory_unstable(sweep.eigenvalues[0], tol).any()
+                         and (first is None or first.speed > start)):
+            speed, frequency, mode_name, mode_index, note = _unstable_start(sweep, from_zero, tol)
             notes.append(note)
         elif first is not None:
             speed, frequency, mode_name = first.speed, first.frequency, first.mode_name
-        mode_index = None if first is None else first.mode
-        coal = closest_approach(sweep, mode_index if mode_index is not None and mode_index >= 0 else None)
+        coal = closest_approach(sweep, mode_index if mode_index is not None and mode_index >= 0 else None, tol)
         if system.undamped and first is not None and coal is not None:
             # Without damping the frequencies coalesce exactly where the damping departs from zero.
             coal = Coalescence(speed=first.speed, separation=0.0, relative_separation=0.0, modes=coal.modes)
         mechanism = classifier.classify(speed is not None, None if coal is None else coal.relative_separation)
-        divergence = divergence_speeds(system)
+        divergence = divergence_speeds(system, tol) if "divergence" in kinds else np.empty(0)
+        onsets = [c for c in sweep_crossings if c.kind == "flutter" and c.direction > 0]
         return FlutterResult(
             flutter_speed=speed,
             flutter_frequency=frequency,
@@ -71,45 +93,97 @@ class PMethod:
             mechanism=mechanism,
             coalescence=coal,
             divergence_speed=float(divergence[0]) if divergence.size else _divergence_crossing(crossings),
-            crossings=crossings,
+            crossings=tuple(crossings),
             humps=humps_from(crossings),
             unstable_from_zero=from_zero,
-            exact_flutter_speed=exact,
+            exact_flutter_speed=None if exact is None else exact[0],
             reference=reference_of(structure),
             sweep=sweep,
             model={**aero.describe(), **self.describe(), "coalescence_tolerance": classifier.coalescence_tolerance},
             notes=tuple(notes),
+            sweep_flutter_speed=onsets[0].sweep_speed if onsets else None,
         )
 
 
-def _resolved_sweep(system, flow, exact):
-    """Tracked sweep, its refined crossings and notes, with the grid refined where it missed flutter.
+def _exact_points(system, exact, tol: Tolerances):
+    """Every exact boundary point of ``system``, the kinds of crossing for which they are complete, and notes.
 
-    A flutter region narrower than one grid step (a hump that re-stabilises within it) leaves no
-    sign change on the grid, though the exact boundary has it. Then speeds a relative 1e-6 on
-    either side of every exact boundary point inside the envelope are added to the grid and the
-    sweep is repeated, so that the refined sweep, the V-g data and the exact boundary agree.
+    Divergence is complete unless det A(U) vanishes at every speed (a free plunge, k_h = 0);
+    flutter for two degrees of freedom (Routh-Hurwitz) and for damped systems up to
+    :data:`MAX_EXACT_STATES` states whose bialternate pencil is regular. For two degrees of
+    freedom the first destabilising flutter point is the closed form ``exact`` (U, omega) of
+    :func:`~wingflutter.numerics.boundary.first_flutter_speed_2dof`, free of the cancellations
+    of the polynomial route that gives the other points.
     """
-    speeds = flow.grid.speeds()
-    sweep = eigen_sweep(system, speeds)
-    crossings = tuple(find_crossings(system, sweep))
-    onsets = [c.speed for c in crossings if c.kind == "flutter" and c.direction > 0]
-    if exact is None or exact <= speeds[0] or (onsets and onsets[0] <= exact * (1.0 + 1e-6)):
-        return sweep, crossings, []
-    points = [p.speed for p in exact_boundary(system) if speeds[0] < p.speed < speeds[-1]]
-    extra = np.concatenate([np.array(points) * (1.0 - 1e-6), np.array(points) * (1.0 + 1e-6)])
-    sweep = eigen_sweep(system, np.union1d(speeds, extra[(extra > speeds[0]) & (extra < speeds[-1])]))
-    note = (f"the grid (step {flow.grid.speed_step:.6g} m/s) stepped over a flutter region narrower than one step at "
-            f"U = {exact:.6g} m/s, found by the exact boundary; speeds 1e-6 either side of every exact boundary point "
-            "were added to the sweep")
-    return sweep, tuple(find_crossings(system, sweep)), [note]
+    form = system.second_order
+    kinds = set() if singular_at_every_speed(system, tol) else {"divergence"}
+    two_dof = form is not None and form.mass.shape == (2, 2)
+    if two_dof or (not system.undamped and system.n_states <= MAX_EXACT_STATES):
+        try:
+            points = exact_boundary(system, tol)
+        except ValueError:
+            pass
+        else:
+            if not kinds:
+                points = [p for p in points if p.kind == "flutter"]
+            if two_dof:
+                points, notes = _with_closed_form(points, exact, tol)
+                return points, kinds | {"flutter"}, notes
+            return points, kinds | {"flutter"}, []
+    return (divergence_points(system, tol) if kinds else []), kinds, []
 
 
-def _unstable_at_envelope_start(sweep) -> bool:
-    """True if a branch is unstable at the first speed of an envelope that starts above U = 0."""
-    from wingflutter.flutter.detection import _unstable_mask
+def _with_closed_form(points, exact, tol: Tolerances):
+    """``points`` with the flutter point nearest the closed-form first flutter speed set to it, and notes.
 
-    return bool(sweep.speeds[0] > 0.0 and np.any(_unstable_mask(sweep)[0]))
+    The two are the same Routh-Hurwitz boundary by two routes; beyond ``cross_check`` apart the
+    result says so.
+    """
+    if exact is None or exact[0] == 0.0:
+        return points, []
+    near = [i for i, p in enumerate(points) if p.kind == "flutter" and abs(p.speed - exact[0]) <= tol.cross_check * exact[0]]
+    if not near:
+        return points, [f"the closed-form flutter speed {exact[0]:.9g} m/s is no root of the Routh-Hurwitz polynomial "
+                        f"to {tol.cross_check:.1e} (relative)"]
+    i = min(near, key=lambda i: abs(points[i].speed - exact[0]))
+    return [replace(p, speed=exact[0], frequency=exact[1]) if j == i else p for j, p in enumerate(points)], []
+
+
+def _first_destabilising(points, flow):
+    """(U, omega) of the first exact flutter point in the envelope that destabilises the system, or None."""
+    lo, hi = flow.grid.speed_min, flow.grid.speed_max
+    found = [(p.speed, p.frequency) for p in points if p.kind == "flutter" and p.direction > 0 and lo <= p.speed <= hi]
+    return found[0] if found else None
+
+
+def _exact_flutter(system, flow):
+    """(U [m/s], omega [rad/s]) of the closed-form first flutter speed of a 2-DOF system in the envelope, or None.
+
+    U = 0 when the system is unstable from U -> 0+ (:func:`~wingflutter.numerics.boundary.first_flutter_speed_2dof`).
+    """
+    form = system.second_order
+    if form is None or form.mass.shape != (2, 2):
+        return None
+    return first_flutter_speed_2dof(form, flow.grid.speed_min, flow.grid.speed_max)
+
+
+def _unstable_from_zero(system, sweep, exact, tol: Tolerances) -> bool:
+    """True if the system is unstable from U -> 0+ (only for a sweep from U = 0).
+
+    The closed form decides for two degrees of freedom; otherwise a branch unstable at the first
+    speed after U = 0.
+    """
+    if sweep.speeds[0] != 0.0:
+        return False
+    form = system.second_order
+    if form is not None and form.mass.shape == (2, 2):
+        return exact is not None and exact[0] == 0.0
+    return unstable_at_start(sweep, tol)
+
+
+def _oscillatory_unstable(row, tol: Tolerances) -> np.ndarray:
+    """Which roots of one row are unstable and oscillatory (a flutter instability)."""
+    return is_unstable(row, tol) & ~is_real_root(row, tol)
 
 
 def _divergence_crossing(crossings):
@@ -119,26 +193,31 @@ def _divergence_crossing(crossings):
     return found[0] if found else None
 
 
-def _unstable_start(sweep, from_zero: bool):
-    """Speed, frequency, mode name and note when the sweep starts unstable.
+def _unstable_start(sweep, from_zero: bool, tol: Tolerances):
+    """Speed, frequency, mode name, mode index and note when the sweep starts unstable.
 
-    The reported mode is the fastest-growing reported branch at the first unstable row (row 1
-    for an instability from U -> 0+, where row 0 is the undamped still-air state), as in the
-    batch solver of :mod:`wingflutter.campaign.batch`.
+    The flutter mode is the unstable oscillatory branch that grows fastest (largest sigma) at the
+    first unstable row: row 1 for an instability from U -> 0+ (row 0 is the still-air state,
+    neutral), row 0 for an envelope that starts inside a flutter region. Its frequency is that
+    branch's own |omega| at the reported speed: at U -> 0+ its still-air value (row 0), else its
+    value at speed_min.
     """
-    from wingflutter.flutter.detection import _unstable_mask
-
-    row = 1 if from_zero else 0
-    growth = np.where(_unstable_mask(sweep)[row, sweep.modes], sweep.damping[row], -np.inf)
-    mode = int(np.argmax(growth))
-    name = sweep.mode_names[mode] if np.isfinite(growth[mode]) else "lag state"
+    row = 1 if from_zero and sweep.speeds.size > 1 else 0
+    lam = sweep.eigenvalues
+    growth = np.where(_oscillatory_unstable(lam[row], tol), lam[row].real, -np.inf)
+    if not np.isfinite(np.max(growth)):
+        # Unstable from U -> 0+ by the closed form, with a growth too slow for the first grid
+        # speed to show it: the branch with the largest growth there is the one that goes.
+        growth = np.where(is_real_root(lam[row], tol), -np.inf, lam[row].real)
+    branch = int(np.argmax(growth))
+    if lam[row, branch].imag < 0.0:
+        # The upper member of the pair names the mode.
+        branch = int(np.argmin(np.abs(lam[row] - np.conj(lam[row, branch]))))
+    reported = {int(j): i for i, j in enumerate(sweep.modes)}
+    mode = reported.get(branch, -1)
+    name = sweep.mode_names[mode] if mode >= 0 else f"branch {branch}"
     speed = float(sweep.speeds[0])
-    if from_zero:
-        # The U -> 0+ limit of the unstable branch's frequency is its still-air value (row 0).
-        frequency = float(abs(sweep.frequency[0, mode]))
-    else:
-        # Matches the batch solver, which has no branch identity: the largest frequency there.
-        frequency = float(np.max(np.abs(sweep.frequency[0])))
+    frequency = float(abs(lam[0, branch].imag))
     if from_zero:
         note = (
             "unstable from U -> 0+: a branch has positive damping at the lowest speeds of the sweep "
@@ -151,27 +230,4 @@ def _unstable_start(sweep, from_zero: bool):
             f"unstable at the lowest speed of the envelope, {speed:.6g} m/s: the flutter speed is at or "
             "below it; lower speed_min to find it"
         )
-    return speed, frequency, name, note
-
-
-def _exact_flutter(system, flow):
-    """First destabilising exact flutter boundary in the envelope (None if unavailable).
-
-    2-DOF second-order systems use the closed form of
-    :func:`~wingflutter.numerics.boundary.first_flutter_speed_2dof`; others the Kronecker sum.
-    """
-    lo, hi = flow.grid.speed_min, flow.grid.speed_max
-    form = system.second_order
-    if form is not None and form.mass.shape == (2, 2):
-        found = first_flutter_speed_2dof(form, lo, hi)
-        return None if found is None else found[0]
-    if system.n_states > MAX_EXACT_STATES:
-        return None
-    try:
-        points = exact_boundary(system)
-    except ValueError:
-        return None
-    for p in points:
-        if p.kind == "flutter" and p.direction > 0 and lo <= p.speed <= hi:
-            return p.speed
-    return None
+    return speed, frequency, name, mode, note

@@ -39,7 +39,8 @@ import scipy.linalg
 from scipy.optimize import brentq
 
 from wingflutter.core.validate import InputError, positive, positive_int
-from wingflutter.flutter.detection import UNSTABLE_TOL, Crossing, closest_approach
+from wingflutter.core.tolerances import is_unstable
+from wingflutter.flutter.detection import Crossing, closest_approach
 from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.sweep import Sweep
@@ -240,7 +241,7 @@ def _duplicates(lam: np.ndarray, y: np.ndarray, ref_y: np.ndarray) -> np.ndarray
 
 
 def _unstable(lam: np.ndarray) -> np.ndarray:
-    return lam.real > UNSTABLE_TOL * np.abs(lam)
+    return is_unstable(lam)
 
 
 @dataclass(frozen=True, kw_only=True)

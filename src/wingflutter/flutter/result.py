@@ -81,7 +81,12 @@ class FlutterResult:
     model : dict
         Options of the aerodynamic model, method and classifier.
     notes : tuple of str
-        Plain-language remarks for the user (model limitations, paper choices).
+        Plain-language remarks for the user (model limitations, paper choices, disagreements of
+        the sweep with the exact boundary).
+    sweep_flutter_speed : float or None
+        The first destabilising flutter crossing refined on the tracked sweep alone [m/s]: the
+        independent check of the exact boundary (None where the sweep has none, or the method
+        has no exact boundary).
     """
 
     flutter_speed: float | None
@@ -98,6 +103,7 @@ class FlutterResult:
     sweep: Sweep = field(repr=False)
     model: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    sweep_flutter_speed: float | None = None
 
     @property
     def flutter_frequency_hz(self) -> float | None:
@@ -148,6 +154,7 @@ class FlutterResult:
             "coalescence_relative_separation": None if coal is None else _none_if_nan(coal.relative_separation),
             "divergence_speed": _none_if_nan(self.divergence_speed),
             "exact_flutter_speed": _none_if_nan(self.exact_flutter_speed),
+            "sweep_flutter_speed": _none_if_nan(self.sweep_flutter_speed),
             "unstable_from_zero": self.unstable_from_zero,
             "crossings": [
                 {

@@ -65,13 +65,13 @@ from numpy.polynomial import polynomial as P
 
 from wingflutter.core.validate import InputError
 from wingflutter.core.state_space import PolynomialSystem, SecondOrderForm
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale, is_unstable
 
-ROOT_IMAG_TOL = 1e-7
-# Below this reciprocal condition number the reduced-time pencil's roots are noise (Peters strip
-# theory with 10 inflow states reaches 3e-17); systems up to MAX_COMPANION_STATES then use the
-# quadratic route, larger ones have no exact boundary.
-MIN_RCOND = 1e-15
+# Systems up to this many states fall back to the quadratic (companion) bialternate problem in U
+# when the reduced-time pencil is singular to working precision; larger ones have no exact boundary.
 MAX_COMPANION_STATES = 30
+# The smallest positive float: a guard for scales that are exactly zero, not a tolerance.
+TINY = float(np.finfo(float).tiny)
 
 
 @dataclass(frozen=True)
@@ -107,26 +107,34 @@ def polynomial_eigenvalues(p0, p1, p2) -> np.ndarray:
     return values[np.isfinite(values)]
 
 
-def _positive_real(values, scale: float = 1.0, zero: float | None = None) -> np.ndarray:
+def _positive_real(values, scale: float = 1.0, zero: float | None = None, tolerances: Tolerances = DEFAULT_TOLERANCES) -> np.ndarray:
+    """The real positive ``values`` (roots U of a speed problem), ascending, without duplicates.
+
+    A root is real where its imaginary part is below ``tolerances.real_speed`` of max(|U|,
+    ``scale``); roots below ``tolerances.root_speed`` of ``zero`` (default: the largest root) are
+    the round-off of roots at U = 0.
+    """
     values = np.asarray(values)
-    keep = (np.abs(values.imag) <= ROOT_IMAG_TOL * np.maximum(np.abs(values), scale)) & (values.real > 0.0)
+    keep = (np.abs(values.imag) <= tolerances.real_speed * np.maximum(np.abs(values), scale)) & (values.real > 0.0)
     real = np.sort(values.real[keep])
     if real.size == 0:
         return real
     top = real[-1] if zero is None else zero
-    real = real[real > 1e-9 * top]
+    real = real[real > tolerances.root_speed * top]
     if real.size == 0:
         return real
-    distinct = np.concatenate([[True], np.diff(real) > 1e-9 * np.maximum(real[1:], 1e-300)])
+    distinct = np.concatenate([[True], np.diff(real) > tolerances.root_speed * np.maximum(real[1:], TINY)])
     return real[distinct]
 
 
-def divergence_speeds(system: PolynomialSystem) -> np.ndarray:
+def divergence_speeds(system: PolynomialSystem, tolerances: Tolerances = DEFAULT_TOLERANCES) -> np.ndarray:
     """All positive speeds U [m/s] at which det A(U) = 0 (static divergence), ascending."""
     form = system.second_order
     if form is not None:
-        return _positive_real(polynomial_eigenvalues(form.stiffness, np.zeros_like(form.stiffness), form.aero_stiffness))
-    return _positive_real(polynomial_eigenvalues(system.a0, system.a1, system.a2))
+        values = polynomial_eigenvalues(form.stiffness, np.zeros_like(form.stiffness), form.aero_stiffness)
+    else:
+        values = polynomial_eigenvalues(system.a0, system.a1, system.a2)
+    return _positive_real(values, tolerances=tolerances)
 
 
 def _mixed(x, y):
@@ -192,7 +200,8 @@ def hurwitz_flutter_speeds(form: SecondOrderForm) -> list[tuple[float, float]]:
     return out
 
 
-def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6, reduced: bool = True) -> list[tuple[float, float]]:
+def kronecker_flutter_speeds(system: PolynomialSystem, *, reduced: bool = True,
+                             tolerances: Tolerances = DEFAULT_TOLERANCES) -> list[tuple[float, float]]:
     """Speeds U [m/s] and frequencies omega [rad/s] where A(U) has a pair +-i omega, omega > 0.
 
     Uses the bialternate sum (the Kronecker sum restricted to pairs i < j, so every pair appears
@@ -202,74 +211,128 @@ def kronecker_flutter_speeds(system: PolynomialSystem, *, tol: float = 1e-6, red
     comparison; both are exact).
     """
     out = []
-    candidates, window = _hopf_candidates(system, reduced=reduced)
+    candidates, window = _hopf_candidates(system, reduced=reduced, tolerances=tolerances)
     for u in candidates:
-        found = _polished_hopf(system, float(u), tol, window)
+        found = _polished_hopf(system, float(u), window, tolerances)
         if found is not None:
             out.append(found)
     return out
 
 
-def _polished_hopf(system: PolynomialSystem, u: float, tol: float, window: float = 1e-3) -> tuple[float, float] | None:
+def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, tolerances: Tolerances = DEFAULT_TOLERANCES
+                    ) -> tuple[float, complex]:
+    """The speed U [m/s] near the step from ``u0`` to ``u1`` at which one branch of A(U) crosses sigma = 0.
+
+    The branch is the eigenvalue of A(U) nearest ``guess(U)`` [1/s]; it must be unstable
+    (:func:`~wingflutter.core.tolerances.is_unstable`) at exactly one end. Its growth above the
+    instability threshold, :math:`\\sigma - \\tau|\\lambda|_{max}` (:math:`\\tau` =
+    ``tolerances.unstable``), then changes sign in the step whatever the round-off of
+    :math:`\\sigma` on the stable side (an undamped branch has :math:`\\sigma = 0` there, of
+    either sign), so its root :math:`U_\\tau` is bracketed and found by Brent's method. One Newton
+    step on :math:`\\sigma`, with the exact derivative :math:`d\\lambda/dU = w^H A'(U) v / w^H v`
+    (left and right eigenvectors), estimates the crossing :math:`U_N`. The same is then done for
+    the much lower threshold :math:`\\theta|\\lambda|_{max}` (:math:`\\theta` =
+    ``tolerances.probe_growth``), bracketed between :math:`U_\\tau` and a point beyond
+    :math:`U_N` on the stable side (by ``tolerances.probe`` U at least), where the round-off of
+    :math:`\\sigma` is below it; the final Newton step leaves an error of order
+    :math:`(\\theta|\\lambda| / \\sigma')^2` for a crossing linear in U, and the root of the
+    threshold is itself that close for a defective crossing (:math:`\\sigma \\propto \\sqrt{U - U_c}`).
+    The crossing may lie slightly outside the step when the branch is positive below the
+    threshold at its stable end; it never lies below U = 0.
+
+    Returns
+    -------
+    speed : float
+        U [m/s] of the crossing.
+    value : complex
+        The branch's eigenvalue there [1/s].
+    """
+
+    def excess(u, level):
+        lam = np.linalg.eigvals(system.matrix(u))
+        return lam[np.argmin(np.abs(lam - guess(u)))].real - level * float(eigenvalue_scale(lam)[0])
+
+    e0, e1 = excess(u0, tolerances.unstable), excess(u1, tolerances.unstable)
+    if e0 == 0.0 or e1 == 0.0 or np.sign(e0) == np.sign(e1):
+        # No change of stability in the step (the caller's bracket touches the threshold): the
+        # end nearer to it is the crossing.
+        return _newton_to_neutral(system, u0 if abs(e0) <= abs(e1) else u1, guess, u0, u1)
+    stable, unstable = (u0, u1) if e0 < 0.0 else (u1, u0)
+    xtol = tolerances.speed * max(abs(u0), abs(u1), TINY)
+    u_tau = brentq(excess, min(u0, u1), max(u0, u1), args=(tolerances.unstable,), xtol=xtol, rtol=4 * EPS)
+    u_newton, _ = _newton_to_neutral(system, u_tau, guess, u0, u1)
+    side = np.sign(stable - unstable)
+    reach = max(abs(u_tau - u_newton), tolerances.probe * abs(u_tau))
+    beyond = max(u_newton + side * reach, 0.0)
+    if beyond == u_tau or excess(beyond, tolerances.probe_growth) >= 0.0 or excess(u_tau, tolerances.probe_growth) <= 0.0:
+        # No bracket of the lower threshold (the nearest root changes branch inside the step,
+        # as where a real pair merges into a complex one): the first estimate stands.
+        return u_newton, _newton_to_neutral(system, u_newton, guess, u_newton, u_newton)[1]
+    u_theta = brentq(excess, min(beyond, u_tau), max(beyond, u_tau), args=(tolerances.probe_growth,), xtol=xtol, rtol=4 * EPS)
+    return _newton_to_neutral(system, u_theta, guess, min(beyond, u_tau), max(beyond, u_tau))
+
+
+def _newton_to_neutral(system: PolynomialSystem, u: float, guess, lo: float, hi: float) -> tuple[float, complex]:
+    """One Newton step on Re lambda(U) from ``u`` for the eigenvalue nearest ``guess(u)``, kept in [lo, hi] and U >= 0."""
+    values, left, right = scipy.linalg.eig(system.matrix(u), left=True, right=True)
+    j = int(np.argmin(np.abs(values - guess(u))))
+    w, v = left[:, j], right[:, j]
+    slope = (w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v)
+    if not (np.isfinite(slope) and slope.real != 0.0):
+        return float(u), complex(values[j])
+    u = float(np.clip(u - values[j].real / slope.real, max(min(lo, hi), 0.0), max(lo, hi)))
+    lam = np.linalg.eigvals(system.matrix(u))
+    return u, complex(lam[np.argmin(np.abs(lam - values[j]))])
+
+
+def _polished_hopf(system: PolynomialSystem, u: float, window: float, tolerances: Tolerances) -> tuple[float, float] | None:
     """A candidate speed u [m/s] refined to its Hopf point (U [m/s], omega [rad/s]), or None.
 
-    The real part of the eigenvalue nearest the candidate's most neutral pair is driven to zero
-    by secant steps, or else bracketed within a relative 1e-8 up to ``window`` of u and its sign
-    change solved by Brent's method, to round-off: an ill-conditioned pencil leaves its roots off
-    (1e-5 for Peters' inflow model with 10 states, 3e-3 for a Peters strip wing with 8). A
-    candidate whose pair does not cross within the window is kept only if it is
-    neutral to ``tol`` against the aerodynamic rates of the structural rows at u (a touching
-    boundary); that scale, not |lambda|, rejects the round-off roots near U = 0, where every
-    branch is close to its undamped still-air value.
+    The pair of A(u) nearest to summing to zero must be a complex pair; its upper member's
+    branch is bracketed in widening steps (relative half-widths ``probe``, 8 ``probe``, ... up to
+    ``window``) until it changes stability, and the crossing refined by :func:`refine_crossing`,
+    to round-off: an ill-conditioned pencil leaves its candidates off (1e-5 for Peters' inflow
+    model with 10 states, 3e-3 for a Peters strip wing with 8). A candidate whose branch does not
+    cross within the window is kept only if it is neutral to ``unstable`` against the aerodynamic
+    rates of the structural rows at u (a touching boundary); that scale, not |lambda|, rejects
+    the round-off roots near U = 0, where every branch is close to its undamped still-air value.
     """
     lam = np.linalg.eigvals(system.matrix(u))
-    target = _zero_sum_pair(lam, tol)
+    target = _zero_sum_pair(lam, tolerances)
     if target is None:
         return None
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
     n = system.n_dof
     rates = (u * system.a1 + u * u * system.a2)[n:2 * n, :2 * n]
-    aero = max(float(np.linalg.norm(rates)), 1e-300)
+    aero = max(float(np.linalg.norm(rates)), TINY)
 
-    def nearest(x):
+    def guess(x):
+        return target
+
+    def unstable(x):
         values = np.linalg.eigvals(system.matrix(x))
-        return complex(values[np.argmin(np.abs(values - target))])
+        return bool(is_unstable(values, tolerances)[np.argmin(np.abs(values - target))])
 
-    if abs(target.real) <= 1e-12 * aero:
-        return u, target.imag
-    # Secant steps first (two or three eigenvalue solves for a simple crossing), Brent's
-    # bracketing only if they do not settle.
-    x0, s0, x1 = u, target.real, u * (1.0 + 1e-7)
-    for _ in range(6):
-        value = nearest(x1)
-        if abs(x1 - u) > window * u:
-            break
-        if abs(value.real) <= 1e-14 * scale or abs(x1 - x0) <= 1e-13 * u:
-            return float(x1), value.imag
-        if value.real == s0:
-            break
-        x0, s0, x1 = x1, value.real, x1 - value.real * (x1 - x0) / (value.real - s0)
-    for delta in [d for d in (1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 1e-1) if d <= window]:
+    delta = tolerances.probe
+    while delta <= window:
         lo, hi = u * (1.0 - delta), u * (1.0 + delta)
-        s_lo, s_hi = nearest(lo).real, nearest(hi).real
-        if s_lo * s_hi <= 0.0:
-            root = brentq(lambda x: nearest(x).real, lo, hi, xtol=4 * np.finfo(float).eps * u, rtol=4 * np.finfo(float).eps)
-            return float(root), nearest(root).imag
-    return (u, target.imag) if abs(target.real) <= tol * aero else None
+        if unstable(lo) != unstable(hi):
+            speed, value = refine_crossing(system, lo, hi, guess, tolerances)
+            return speed, abs(value.imag)
+        delta *= 8.0
+    return (u, target.imag) if abs(target.real) <= tolerances.unstable * aero else None
 
 
-def _zero_sum_pair(lam: np.ndarray, tol: float) -> complex | None:
+def _zero_sum_pair(lam: np.ndarray, tolerances: Tolerances) -> complex | None:
     """The upper member of the pair of ``lam`` [1/s] closest to summing to zero, if it is a
     complex-conjugate pair (a Hopf point), else None.
 
     Pairs a + ib, -a - ib or r, -r also make the bialternate sum singular; they occur only where
     one eigenvalue is already unstable and mark no boundary.
     """
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
     sums = np.abs(lam[:, None] + lam[None, :])
     np.fill_diagonal(sums, np.inf)
     i, j = np.unravel_index(np.argmin(sums), sums.shape)
-    if abs(lam[i].imag) <= tol * scale:
+    if abs(lam[i].imag) <= tolerances.real_root * float(eigenvalue_scale(lam)[0]):
         return None
     mirror = np.abs(lam - np.conj(lam[i]))
     mirror[i] = np.inf
@@ -278,23 +341,26 @@ def _zero_sum_pair(lam: np.ndarray, tol: float) -> complex | None:
     return complex(lam[i] if lam[i].imag > 0.0 else lam[j])
 
 
-def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> tuple[np.ndarray, float]:
+def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True,
+                     tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple[np.ndarray, float]:
     """Positive speeds U [m/s] at which two eigenvalues of A(U) sum to zero, ascending, and the
     relative window around them in which to polish them.
 
     The reduced-time pencil of the module docstring where the system has that form and the
     shifted matrix is regular; otherwise the quadratic bialternate problem in U. The window is
-    1e-3, or 0.1 where the shifted pencil's reciprocal condition number is below 1e-10.
+    ``hopf_window``, or ``hopf_window_wide`` where the shifted pencil's reciprocal condition
+    number is below ``ill_conditioned``.
 
     Raises
     ------
     ValueError
-        If the pencil is numerically singular (reciprocal condition below ``MIN_RCOND``) and the
+        If the pencil is singular to working precision (reciprocal condition below
+        ``tolerances.singular``; Peters strip theory with 10 inflow states reaches 3e-17) and the
         system is too large for the quadratic route.
     """
     # Round-off zeros are judged against the speed sqrt(|A0|/|A2|) at which the terms balance, not
     # against the largest root: a singular A2 gives near-infinite roots that would hide real ones.
-    balance = np.sqrt(np.linalg.norm(system.a0) / max(np.linalg.norm(system.a2), 1e-300))
+    balance = np.sqrt(np.linalg.norm(system.a0) / max(np.linalg.norm(system.a2), TINY))
     form = reduced_time_form(system) if reduced else None
     if form is not None:
         b0, b2 = form
@@ -303,18 +369,20 @@ def _hopf_candidates(system: PolynomialSystem, *, reduced: bool = True) -> tuple
         # 1e9 -> 3e2 for the Jones strip wing.
         _, (d, _) = scipy.linalg.matrix_balance(b0 + shift * b2, permute=False, separate=True)
         similarity = d[None, :] / d[:, None]
-        found = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift)
-        if found is not None and found[1] < MIN_RCOND and system.n_states > MAX_COMPANION_STATES:
+        found = _reduced_hopf_roots(b0 * similarity, b2 * similarity, shift=shift, tolerances=tolerances)
+        if found is not None and found[1] < tolerances.singular and system.n_states > MAX_COMPANION_STATES:
             raise ValueError(
                 f"exact flutter boundary not available: the bialternate pencil of this {system.n_states}-state system is "
                 f"numerically singular (reciprocal condition {found[1]:.1e}); use the sweep"
             )
-        if found is not None and found[1] >= MIN_RCOND:
+        if found is not None and found[1] >= tolerances.singular:
             theta, rcond = found
-            keep = (np.abs(theta.imag) <= ROOT_IMAG_TOL * np.abs(theta)) & (theta.real > 0.0)
-            return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance), 1e-3 if rcond >= 1e-10 else 0.1
+            keep = (np.abs(theta.imag) <= tolerances.real_speed * np.abs(theta)) & (theta.real > 0.0)
+            window = tolerances.hopf_window if rcond >= tolerances.ill_conditioned else tolerances.hopf_window_wide
+            return _positive_real(1.0 / np.sqrt(theta.real[keep]), zero=balance, tolerances=tolerances), window
     ksum = bialternate_sum
-    return _positive_real(polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2)), zero=balance), 1e-3
+    values = polynomial_eigenvalues(ksum(system.a0), ksum(system.a1), ksum(system.a2))
+    return _positive_real(values, zero=balance, tolerances=tolerances), tolerances.hopf_window
 
 
 def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray] | None:
@@ -350,12 +418,14 @@ def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray]
     return None
 
 
-def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> tuple[np.ndarray, float] | None:
+def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float,
+                        tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple[np.ndarray, float] | None:
     """All finite roots theta [s^2/m^2] of det(2B0 (.) I + theta 2B2 (.) I) = 0 (module docstring),
     and the reciprocal condition number (1-norm) of the shifted matrix C_s.
 
-    Two shifts are tried (a root sitting exactly on the first makes C_s singular); None if the
-    pencil is singular at both, as for a free plunge whose zero pair sums to zero at every speed.
+    Of two shifts the better conditioned is used (a root sitting on one makes its C_s singular);
+    None if the pencil is exactly singular at both, as for a free plunge whose zero pair sums to
+    zero at every speed.
     """
     c0, c2 = bialternate_sum(b0), bialternate_sum(b2)
     rows = np.flatnonzero(np.any(c2 != 0.0, axis=1))
@@ -363,21 +433,26 @@ def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float) -> tupl
         return np.empty(0, dtype=complex)
     unit = np.zeros((c0.shape[0], rows.size))
     unit[rows, np.arange(rows.size)] = 1.0
+    best = None
     for theta_s in (shift, -0.5 * shift):
         shifted = c0 + theta_s * c2
         with warnings.catch_warnings():
-            # A singular factor is detected from the pivots below; its warning is no news.
+            # A singular factor is detected from its condition number below; its warning is no news.
             warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
             lu, piv = scipy.linalg.lu_factor(shifted, check_finite=False)
-        pivots = np.abs(np.diag(lu))
-        if pivots.min() <= 1e-12 * pivots.max():
+        if np.min(np.abs(np.diag(lu))) == 0.0:
             continue
-        mu = np.linalg.eigvals(c2[rows] @ scipy.linalg.lu_solve((lu, piv), unit, check_finite=False))
-        # mu = 0 are the roots at theta = infinity (U = 0): the rank of C_2 is below its row count.
-        mu = mu[np.abs(mu) > 1e-13 * max(float(np.max(np.abs(mu))), 1e-300)]
         rcond, _ = scipy.linalg.lapack.dgecon(lu, np.linalg.norm(shifted, 1), norm="1")
-        return theta_s - 1.0 / mu, float(rcond)
-    return None
+        if best is None or rcond > best[0]:
+            best = (float(rcond), theta_s, lu, piv)
+    if best is None:
+        return None
+    rcond, theta_s, lu, piv = best
+    mu = np.linalg.eigvals(c2[rows] @ scipy.linalg.lu_solve((lu, piv), unit, check_finite=False))
+    # mu = 0 are the roots at theta = infinity (U = 0): the rank of C_2 is below its row count.
+    # U scales like sqrt(mu), so the round-off zeros of U (root_speed) are those of mu squared.
+    mu = mu[np.abs(mu) > tolerances.root_speed**2 * max(float(np.max(np.abs(mu))), TINY)]
+    return theta_s - 1.0 / mu, rcond
 
 
 def bialternate_sum(a: np.ndarray) -> np.ndarray:
@@ -415,11 +490,11 @@ def bialternate_sum(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def exact_boundary(system: PolynomialSystem) -> list[BoundaryPoint]:
+def exact_boundary(system: PolynomialSystem, tolerances: Tolerances = DEFAULT_TOLERANCES) -> list[BoundaryPoint]:
     """Every flutter and divergence crossing of ``system`` at U > 0, ascending, with direction.
 
-    The direction of each crossing is read from the sign of the largest real part just below and
-    just above it (relative offset 1e-6).
+    The direction of each crossing is read from the growth of the roots of its kind just below
+    and just above it (relative offset ``tolerances.probe``).
     """
     form = system.second_order
     if form is not None and form.mass.shape == (2, 2):
@@ -427,25 +502,44 @@ def exact_boundary(system: PolynomialSystem) -> list[BoundaryPoint]:
     elif system.undamped:
         raise ValueError("exact flutter boundary of undamped systems with more than 2 DOF is not available; use the sweep")
     else:
-        flutter = kronecker_flutter_speeds(system)
-    points = [(u, w, "flutter") for u, w in flutter] + [(u, 0.0, "divergence") for u in divergence_speeds(system)]
-    points.sort()
-    return [BoundaryPoint(speed=u, frequency=w, kind=kind, direction=_direction(system, u, kind)) for u, w, kind in points]
+        flutter = kronecker_flutter_speeds(system, tolerances=tolerances)
+    points = [BoundaryPoint(speed=u, frequency=w, kind="flutter", direction=_direction(system, u, "flutter", tolerances))
+              for u, w in flutter]
+    return sorted(points + divergence_points(system, tolerances), key=lambda p: (p.speed, p.kind))
 
 
-def _growth(system: PolynomialSystem, u: float, kind: str) -> float:
+def divergence_points(system: PolynomialSystem, tolerances: Tolerances = DEFAULT_TOLERANCES) -> list[BoundaryPoint]:
+    """The divergence points of :func:`divergence_speeds` with their directions, ascending."""
+    return [BoundaryPoint(speed=float(u), frequency=0.0, kind="divergence", direction=_direction(system, u, "divergence", tolerances))
+            for u in divergence_speeds(system, tolerances)]
+
+
+def singular_at_every_speed(system: PolynomialSystem, tolerances: Tolerances = DEFAULT_TOLERANCES) -> bool:
+    """True if det A(U) = 0 identically (a free plunge, k_h = 0), so that det A(U) = 0 marks no divergence.
+
+    A(U) is then singular to working precision (reciprocal condition below ``singular`` times
+    the number of states) at any speed; two speeds, at the balance speed sqrt(|A0| / |A2|) times
+    the golden ratio and its inverse, are unrelated to any particular root.
+    """
+    balance = np.sqrt(np.linalg.norm(system.a0) / max(np.linalg.norm(system.a2), TINY))
+    golden = 0.5 * (1.0 + math.sqrt(5.0))
+    limit = tolerances.singular * system.n_states
+    return all(1.0 / np.linalg.cond(system.matrix(u)) <= limit for u in (balance / golden, balance * golden))
+
+
+def _growth(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> float:
+    """Largest sigma / |lambda|_max [-] of the oscillatory (flutter) or real (divergence) roots at u."""
     lam = np.linalg.eigvals(system.matrix(u))
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
-    pick = np.abs(lam.imag) > 1e-9 * scale if kind == "flutter" else np.abs(lam.imag) <= 1e-9 * scale
-    sel = lam.real[pick]
+    scale = float(eigenvalue_scale(lam)[0])
+    real = np.abs(lam.imag) <= tolerances.real_root * scale
+    sel = lam.real[~real if kind == "flutter" else real]
     return float(np.max(sel)) / scale if sel.size else -np.inf
 
 
-def _direction(system: PolynomialSystem, u: float, kind: str) -> int:
-    eps = 1e-6 * u
-    tol = 1e-10
-    below = _growth(system, u - eps, kind) > tol
-    above = _growth(system, u + eps, kind) > tol
+def _direction(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> int:
+    offset = tolerances.probe * u
+    below = _growth(system, u - offset, kind, tolerances) > tolerances.probe_growth
+    above = _growth(system, u + offset, kind, tolerances) > tolerances.probe_growth
     return int(above) - int(below)
 
 
