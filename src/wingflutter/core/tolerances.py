@@ -38,6 +38,12 @@ class Tolerances:
         its crossing is a divergence), and two roots within it of each other's conjugate are one
         pair [-]: ``64 sqrt(eps)``, for the same reason (a double root at zero splits into
         :math:`\\pm\\sqrt{\\epsilon}|\\lambda|` i by round-off).
+    zero_frequency : float
+        A crossing whose root has :math:`|\\omega| \\le` ``zero_frequency`` :math:`|\\lambda|_{max}`
+        there is a root through zero, a divergence [-]: ``2**-10`` (1e-3). At a divergence the
+        root through zero can meet others at zero (a free plunge adds a rigid-body double root,
+        making a zero of multiplicity four), which round-off splits by :math:`\\epsilon^{1/4}`
+        (1.2e-4), not :math:`\\sqrt{\\epsilon}`; a factor 8 above that.
     speed : float
         Relative speed tolerance of the root finder of :func:`~wingflutter.numerics.boundary.refine_crossing`
         [-]: ``unstable**2``. The crossing is found as the speed where :math:`\\sigma` reaches the
@@ -55,10 +61,17 @@ class Tolerances:
         bialternate candidate: ``64 sqrt(eps)``, so that a simple crossing has moved
         :math:`\\sigma` by about ``probe`` :math:`|\\lambda|`, far above round-off.
     probe_growth : float
-        Growth [-] (:math:`\\sigma / |\\lambda|_{max}`) above which a probe counts as unstable:
-        ``eps / probe``, about 2e-10. A simple crossing gives ``probe`` (4,000 times more); the
-        round-off real part just below a defective coalescence is ``eps / sqrt(probe)`` (1,000
-        times less).
+        Growth [-] (:math:`\\sigma / |\\lambda|_{max}`) that separates a growing branch from
+        round-off in the refinement of a crossing and in the bracketing of a bialternate candidate:
+        ``eps / probe``, about 2e-10. The round-off real part at a relative distance ``probe`` from a
+        defective coalescence is ``eps / sqrt(probe)``, 1,000 times less; a simple crossing exceeds
+        it within a relative distance ``probe_growth / (sigma' U / |lambda|)`` of itself.
+    round_off_margin : float
+        A root grows at a probe speed where its real part exceeds this many times its own
+        round-off :math:`\\epsilon \\|A\\|_2 \\kappa` (:math:`\\kappa` its condition number) [-]:
+        ``2**4``. The round-off is a bound, pessimistic by orders of magnitude, so sixteen times
+        it is never round-off; a slow simple crossing probed at ``probe`` still exceeds it (84
+        times for a Peters section crossing at U = 0.1 b omega_alpha with sigma' U = 6e-5 |lambda|).
     real_speed : float
         A computed root U of a speed polynomial or pencil is real where
         :math:`|\\mathrm{Im}\\,U| \\le` ``real_speed`` :math:`|U|` [-]: ``8 sqrt(eps)``, above the
@@ -86,10 +99,12 @@ class Tolerances:
 
     unstable: float = 2.0**-20
     real_root: float = 2.0**-20
+    zero_frequency: float = 2.0**-10
     speed: float = 2.0**-40
     cross_check: float = 2.0**-20
     probe: float = 2.0**-20
     probe_growth: float = 2.0**-32
+    round_off_margin: float = 2.0**4
     real_speed: float = 2.0**-23
     root_speed: float = 2.0**-30
     singular: float = 4.0 * EPS

@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 
 from wingflutter.core.state_space import PolynomialSystem
 from wingflutter.core.sweep import Sweep
-from wingflutter.core.tolerances import DEFAULT_TOLERANCES, Tolerances, eigenvalue_scale, is_real_root, is_unstable
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, Tolerances, eigenvalue_scale, is_unstable
 from wingflutter.numerics.boundary import TINY, BoundaryPoint, refine_crossing
 
 
@@ -72,7 +72,9 @@ def find_crossings(system: PolynomialSystem, sweep: Sweep, tolerances: Tolerance
             speed, value = refine_crossing(system, sweep.speeds[k], sweep.speeds[k + 1], _interpolated(sweep, branch, k), tolerances)
             # The kind is read at the refined root, not at the next grid speed: a real root that
             # crosses zero and pairs up with another within the same step is still a divergence.
-            real = bool(is_real_root(np.append(np.linalg.eigvals(system.matrix(speed)), value), tolerances)[-1])
+            # Against the scale of the step's ends: at the root itself every root may be near zero
+            # (a free plunge's pitch divergence).
+            real = abs(value.imag) <= tolerances.zero_frequency * float(np.max(eigenvalue_scale(lam[k:k + 2])))
             mode, name = _branch_name(sweep, branch)
             direction = 1 if unstable[k + 1, branch] else -1
             kind = "divergence" if real else "flutter"

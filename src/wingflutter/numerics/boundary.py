@@ -65,7 +65,7 @@ from numpy.polynomial import polynomial as P
 
 from wingflutter.core.validate import InputError
 from wingflutter.core.state_space import PolynomialSystem, SecondOrderForm
-from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale, is_unstable
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
 
 # Systems up to this many states fall back to the quadratic (companion) bialternate problem in U
 # when the reduced-time pencil is singular to working precision; larger ones have no exact boundary.
@@ -223,22 +223,21 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
                     ) -> tuple[float, complex]:
     """The speed U [m/s] near the step from ``u0`` to ``u1`` at which one branch of A(U) crosses sigma = 0.
 
-    The branch is the eigenvalue of A(U) nearest ``guess(U)`` [1/s]; it must be unstable
-    (:func:`~wingflutter.core.tolerances.is_unstable`) at exactly one end. Its growth above the
-    instability threshold, :math:`\\sigma - \\tau|\\lambda|_{max}` (:math:`\\tau` =
-    ``tolerances.unstable``), then changes sign in the step whatever the round-off of
-    :math:`\\sigma` on the stable side (an undamped branch has :math:`\\sigma = 0` there, of
-    either sign), so its root :math:`U_\\tau` is bracketed and found by Brent's method. One Newton
-    step on :math:`\\sigma`, with the exact derivative :math:`d\\lambda/dU = w^H A'(U) v / w^H v`
-    (left and right eigenvectors), estimates the crossing :math:`U_N`. The same is then done for
-    the much lower threshold :math:`\\theta|\\lambda|_{max}` (:math:`\\theta` =
-    ``tolerances.probe_growth``), bracketed between :math:`U_\\tau` and a point beyond
-    :math:`U_N` on the stable side (by ``tolerances.probe`` U at least), where the round-off of
-    :math:`\\sigma` is below it; the final Newton step leaves an error of order
-    :math:`(\\theta|\\lambda| / \\sigma')^2` for a crossing linear in U, and the root of the
-    threshold is itself that close for a defective crossing (:math:`\\sigma \\propto \\sqrt{U - U_c}`).
-    The crossing may lie slightly outside the step when the branch is positive below the
-    threshold at its stable end; it never lies below U = 0.
+    The branch is the eigenvalue of A(U) nearest ``guess(U)`` [1/s]; its growth
+    :math:`\\sigma / |\\lambda|_{max}` must exceed ``tolerances.probe_growth`` at one end and not
+    at the other (a change of :func:`~wingflutter.core.tolerances.is_unstable` is one). The
+    crossing is found in two stages. First the root :math:`U_\\tau` of
+    :math:`\\sigma - \\tau|\\lambda|_{max}` (:math:`\\tau` = ``tolerances.unstable``) by Brent's
+    method, where the step brackets it: above the round-off of :math:`\\sigma` on the stable side
+    whatever its sign (an undamped branch has :math:`\\sigma = 0` there), and one Newton step on
+    :math:`\\sigma` with the exact derivative :math:`d\\lambda/dU = w^H A'(U) v / w^H v` (left and
+    right eigenvectors). Then the same for the much lower :math:`\\theta` = ``probe_growth``,
+    bracketed between :math:`U_\\tau` and a point beyond the Newton estimate on the stable side
+    (by ``probe`` U at least), where the round-off of :math:`\\sigma` is far below it. The final
+    Newton step leaves an error of order :math:`(\\theta|\\lambda| / \\sigma')^2` for a crossing
+    linear in U; for a defective crossing (:math:`\\sigma \\propto \\sqrt{U - U_c}`) the root of
+    the threshold is itself that close. The crossing may lie slightly outside the step when the
+    branch is positive below the threshold at its stable end; it never lies below U = 0.
 
     Returns
     -------
@@ -252,24 +251,27 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
         lam = np.linalg.eigvals(system.matrix(u))
         return lam[np.argmin(np.abs(lam - guess(u)))].real - level * float(eigenvalue_scale(lam)[0])
 
-    e0, e1 = excess(u0, tolerances.unstable), excess(u1, tolerances.unstable)
-    if e0 == 0.0 or e1 == 0.0 or np.sign(e0) == np.sign(e1):
-        # No change of stability in the step (the caller's bracket touches the threshold): the
-        # end nearer to it is the crossing.
-        return _newton_to_neutral(system, u0 if abs(e0) <= abs(e1) else u1, guess, u0, u1)
-    stable, unstable = (u0, u1) if e0 < 0.0 else (u1, u0)
     xtol = tolerances.speed * max(abs(u0), abs(u1), TINY)
-    u_tau = brentq(excess, min(u0, u1), max(u0, u1), args=(tolerances.unstable,), xtol=xtol, rtol=4 * EPS)
-    u_newton, _ = _newton_to_neutral(system, u_tau, guess, u0, u1)
-    side = np.sign(stable - unstable)
-    reach = max(abs(u_tau - u_newton), tolerances.probe * abs(u_tau))
-    beyond = max(u_newton + side * reach, 0.0)
-    if beyond == u_tau or excess(beyond, tolerances.probe_growth) >= 0.0 or excess(u_tau, tolerances.probe_growth) <= 0.0:
-        # No bracket of the lower threshold (the nearest root changes branch inside the step,
-        # as where a real pair merges into a complex one): the first estimate stands.
-        return u_newton, _newton_to_neutral(system, u_newton, guess, u_newton, u_newton)[1]
-    u_theta = brentq(excess, min(beyond, u_tau), max(beyond, u_tau), args=(tolerances.probe_growth,), xtol=xtol, rtol=4 * EPS)
-    return _newton_to_neutral(system, u_theta, guess, min(beyond, u_tau), max(beyond, u_tau))
+    lo, hi = min(u0, u1), max(u0, u1)
+    estimate = None
+    for level in (tolerances.unstable, tolerances.probe_growth):
+        e_lo, e_hi = excess(lo, level), excess(hi, level)
+        if e_lo == 0.0 or e_hi == 0.0 or np.sign(e_lo) == np.sign(e_hi):
+            continue
+        root = brentq(excess, lo, hi, args=(level,), xtol=xtol, rtol=4 * EPS)
+        estimate = _newton_to_neutral(system, root, guess, lo, hi)
+        # The next, lower level is bracketed by this root and a point beyond the Newton estimate
+        # on the stable side, where the round-off of sigma is far below it.
+        side = 1.0 if e_lo < 0.0 else -1.0
+        reach = max(abs(root - estimate[0]), tolerances.probe * abs(root))
+        beyond = max(estimate[0] - side * reach, 0.0)
+        lo, hi = min(beyond, root), max(beyond, root)
+    if estimate is None:
+        # No change of the growth sign in the step (the caller's bracket touches a threshold):
+        # the end nearer to it is the crossing.
+        e0, e1 = excess(u0, tolerances.probe_growth), excess(u1, tolerances.probe_growth)
+        return _newton_to_neutral(system, u0 if abs(e0) <= abs(e1) else u1, guess, u0, u1)
+    return estimate
 
 
 def _newton_to_neutral(system: PolynomialSystem, u: float, guess, lo: float, hi: float) -> tuple[float, complex]:
@@ -290,7 +292,8 @@ def _polished_hopf(system: PolynomialSystem, u: float, window: float, tolerances
 
     The pair of A(u) nearest to summing to zero must be a complex pair; its upper member's
     branch is bracketed in widening steps (relative half-widths ``probe``, 8 ``probe``, ... up to
-    ``window``) until it changes stability, and the crossing refined by :func:`refine_crossing`,
+    ``window``) until its growth crosses ``probe_growth`` (a damped system has no neutral
+    region, so that is its crossing), and the crossing refined by :func:`refine_crossing`,
     to round-off: an ill-conditioned pencil leaves its candidates off (1e-5 for Peters' inflow
     model with 10 states, 3e-3 for a Peters strip wing with 8). A candidate whose branch does not
     cross within the window is kept only if it is neutral to ``unstable`` against the aerodynamic
@@ -308,14 +311,14 @@ def _polished_hopf(system: PolynomialSystem, u: float, window: float, tolerances
     def guess(x):
         return target
 
-    def unstable(x):
+    def growing(x):
         values = np.linalg.eigvals(system.matrix(x))
-        return bool(is_unstable(values, tolerances)[np.argmin(np.abs(values - target))])
+        return bool(values[np.argmin(np.abs(values - target))].real > tolerances.probe_growth * float(eigenvalue_scale(values)[0]))
 
     delta = tolerances.probe
     while delta <= window:
         lo, hi = u * (1.0 - delta), u * (1.0 + delta)
-        if unstable(lo) != unstable(hi):
+        if growing(lo) != growing(hi):
             speed, value = refine_crossing(system, lo, hi, guess, tolerances)
             return speed, abs(value.imag)
         delta *= 8.0
@@ -527,20 +530,29 @@ def singular_at_every_speed(system: PolynomialSystem, tolerances: Tolerances = D
     return all(1.0 / np.linalg.cond(system.matrix(u)) <= limit for u in (balance / golden, balance * golden))
 
 
-def _growth(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> float:
-    """Largest sigma / |lambda|_max [-] of the oscillatory (flutter) or real (divergence) roots at u."""
-    lam = np.linalg.eigvals(system.matrix(u))
-    scale = float(eigenvalue_scale(lam)[0])
-    real = np.abs(lam.imag) <= tolerances.real_root * scale
-    sel = lam.real[~real if kind == "flutter" else real]
-    return float(np.max(sel)) / scale if sel.size else -np.inf
+def _probe_unstable(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> bool:
+    """True if a root of the kind (oscillatory for flutter, real for divergence) grows at u, beyond its round-off.
+
+    A root is computed to :math:`\\epsilon \\|A\\|_2 \\kappa` (:math:`\\kappa` its condition
+    number, from its left and right eigenvectors); it grows if its real part exceeds that
+    ``round_off_margin`` times. The margin is against the root's own round-off rather than
+    :math:`|\\lambda|_{max}`, so that a slow crossing (sigma' U = 6e-5 |lambda| for a Peters section
+    at U = 0.1 b omega_alpha) still shows its direction at the probes, while a nearly defective
+    pair just below an undamped coalescence (large kappa) does not pass for unstable.
+    """
+    matrix = system.matrix(u)
+    values, left, right = scipy.linalg.eig(matrix, left=True, right=True)
+    overlap = np.abs(np.sum(left.conj() * right, axis=0))
+    kappa = np.linalg.norm(left, axis=0) * np.linalg.norm(right, axis=0) / np.maximum(overlap, TINY)
+    noise = EPS * np.linalg.norm(matrix, 2) * kappa
+    real = np.abs(values.imag) <= tolerances.real_root * float(eigenvalue_scale(values)[0])
+    pick = ~real if kind == "flutter" else real
+    return bool(np.any(values.real[pick] > tolerances.round_off_margin * noise[pick]))
 
 
 def _direction(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> int:
     offset = tolerances.probe * u
-    below = _growth(system, u - offset, kind, tolerances) > tolerances.probe_growth
-    above = _growth(system, u + offset, kind, tolerances) > tolerances.probe_growth
-    return int(above) - int(below)
+    return int(_probe_unstable(system, u + offset, kind, tolerances)) - int(_probe_unstable(system, u - offset, kind, tolerances))
 
 
 def hurwitz_quadratic(form: SecondOrderForm) -> tuple[tuple[float, float, float], bool]:
