@@ -46,7 +46,7 @@ def check_common(result, section, aero, density=1.0, tracking_tol=1e-6):
     coarse = np.linspace(speeds[0], speeds[-1], 101)
     assert tracking_mismatch(system, coarse) <= tracking_tol
     if result.flutter_speed is not None and not result.unstable_from_zero and speeds[0] == 0.0:
-        assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-8)
+        assert result.sweep_flutter_speed == pytest.approx(result.exact_flutter_speed, rel=1e-8)
     divergence = divergence_speeds(system)
     if divergence.size:
         assert result.divergence_speed == pytest.approx(divergence[0], rel=1e-12)

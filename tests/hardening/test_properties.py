@@ -138,7 +138,7 @@ def test_density_and_mass_enter_only_through_mass_ratio(params, model, rho):
 @PROPERTY
 @given(params=reduced_sections(), model=model_names)
 def test_exact_boundary_and_refined_sweep_agree(params, model):
-    """Every refined crossing of the sweep is an exact boundary point of the same system, and vice versa."""
+    """Every crossing refined on the sweep alone is an exact boundary point of the same system, and vice versa."""
     result = run(params, model)
     system = MODELS[model].system(section(params), 1.0)
     assume(resolved(result, system))
@@ -153,13 +153,16 @@ def test_exact_boundary_and_refined_sweep_agree(params, model):
         # the instability from U -> 0+ (sigma ~ U^n there) is a status, not a boundary point
         onset = [c for c in crossings if c.kind == "flutter" and c.direction > 0][:1]
         crossings = [c for c in crossings if c not in onset]
+    # The reported speeds are the exact points; their sweep_speed is the independent route.
+    assert all(c.sweep_speed is not None for c in crossings), "every resolved crossing has a sign change on the grid"
     for c in crossings:
-        matches = [p for p in exact if p.kind == c.kind and p.speed == pytest.approx(c.speed, rel=1e-6)]
+        matches = [p for p in exact if p.kind == c.kind and p.speed == pytest.approx(c.sweep_speed, rel=1e-6)]
         assert matches, (c, exact)
     for p in inside:
-        assert any(c.kind == p.kind and c.speed == pytest.approx(p.speed, rel=1e-6) for c in crossings), (p, result.crossings)
+        assert any(c.kind == p.kind and c.sweep_speed == pytest.approx(p.speed, rel=1e-6) for c in crossings), (p, result.crossings)
     if result.flutter_speed is not None and not result.unstable_from_zero and result.flutter_speed < hi:
-        assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-6)
+        assert result.sweep_flutter_speed == pytest.approx(result.exact_flutter_speed, rel=1e-6)
+    assert not result.notes or result.unstable_from_zero, result.notes
     divergence = divergence_speeds(system)
     assert (result.divergence_speed is None) == (divergence.size == 0)
 

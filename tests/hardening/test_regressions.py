@@ -188,7 +188,7 @@ def test_free_plunge_regressions():
     assert steady.flutter_speed is None and [c.kind for c in steady.crossings] == ["divergence"]
     assert steady.divergence_speed == pytest.approx(math.sqrt(6.0), rel=1e-8)
     unsteady = analyze(section, aero=MODELS["quasi-steady+apparent-mass"], flow=flow)
-    assert unsteady.exact_flutter_speed == pytest.approx(unsteady.flutter_speed, rel=1e-8)
+    assert unsteady.sweep_flutter_speed == pytest.approx(unsteady.exact_flutter_speed, rel=1e-8)
 
 
 @validation(kind="edge case", source="regression: a lag-state (Jones) section with a = -1/2, x_alpha = 0 crashed the Kronecker-sum boundary with IndexError",
@@ -253,7 +253,7 @@ def test_one_way_coupled_crossing_in_a_first_sub_step():
 
 
 @validation(kind="edge case", source="regression (deep randomised run): a flutter hump narrower than one grid step (steady, "
-            "x_alpha = 1e-6) gave flutter speed None beside an exact boundary of 0.9305 b omega_alpha",
+            "x_alpha = 1e-6) gave flutter speed None beside an exact boundary of 0.9305 b omega_alpha; the grid is not refined to see it",
             tolerance="1e-9 relative between grid steps of 1/100 and 1/5,000 of the envelope")
 def test_flutter_hump_narrower_than_a_grid_step_is_found():
     """mu = 2, sigma = 0.5, a = 0, x_alpha = 1e-6, r^2 = 0.578: unstable only for 0.93047 < U < 0.93199."""
@@ -264,8 +264,11 @@ def test_flutter_hump_narrower_than_a_grid_step_is_found():
     coarse, fine = (analyze(section, aero=Steady(), flow=Flow(density=1.0, grid=SpeedGrid(speed_max=top, speed_step=top / n)))
                     for n in (100, 5000))
     assert coarse.flutter_speed == pytest.approx(fine.flutter_speed, rel=1e-9)
-    assert coarse.flutter_speed == pytest.approx(coarse.exact_flutter_speed, rel=1e-9)
+    # the fine grid resolves the region: its own refined crossing confirms the exact boundary
+    assert fine.sweep_flutter_speed == pytest.approx(coarse.flutter_speed, rel=1e-9)
+    assert coarse.sweep_flutter_speed is None and coarse.sweep.speeds.size == 101
     assert [(c.kind, c.direction) for c in coarse.crossings] == [(c.kind, c.direction) for c in fine.crossings]
+    assert [c.mode_name for c in coarse.crossings] == [c.mode_name for c in fine.crossings]
     assert any("stepped over a flutter region" in n for n in coarse.notes) and not fine.notes
 
 

@@ -37,7 +37,7 @@ def test_hodges_pierce_steady_flutter_matches_hurwitz_boundary(hp_section):
     """Steady aerodynamics: refined sweep crossing equals the exact Routh-Hurwitz root (1e-6)."""
     result = analyze(hp_section, aero=Steady(), flow=_flow(step=0.01))
     (exact, omega), = hurwitz_flutter_speeds(Steady().system(hp_section, 1.0).second_order)
-    assert result.flutter_speed == pytest.approx(exact, rel=1e-6)
+    assert result.sweep_flutter_speed == pytest.approx(exact, rel=1e-6)
     assert result.exact_flutter_speed == pytest.approx(exact, rel=1e-12)
     assert result.flutter_frequency == pytest.approx(omega, rel=1e-6)
     assert result.mechanism == "hard"
@@ -56,7 +56,7 @@ def test_hodges_pierce_quasi_steady_flutter_matches_both_exact_routes(hp_section
     result = analyze(hp_section, aero=aero, flow=_flow(step=0.05))
     (hurwitz, _), = hurwitz_flutter_speeds(system.second_order)
     (kron, _), = kronecker_flutter_speeds(system)
-    assert result.flutter_speed == pytest.approx(hurwitz, rel=1e-6)
+    assert result.sweep_flutter_speed == pytest.approx(hurwitz, rel=1e-6)
     assert kron == pytest.approx(hurwitz, rel=1e-9)
 
 
@@ -82,7 +82,7 @@ def test_closed_form_boundary_equals_polynomial_roots_and_sweep(hp_section, aero
     closed, omega = first_flutter_speed_2dof(system.second_order)
     (poly, poly_omega), = hurwitz_flutter_speeds(system.second_order)
     assert closed == pytest.approx(poly, rel=1e-12) and omega == pytest.approx(poly_omega, rel=1e-12)
-    assert analyze(hp_section, aero=aero, flow=_flow(step=0.1)).flutter_speed == pytest.approx(closed, rel=1e-8)
+    assert analyze(hp_section, aero=aero, flow=_flow(step=0.1)).sweep_flutter_speed == pytest.approx(closed, rel=1e-8)
 
 
 @validation(kind="edge case", source="P(0) < 0 in the Hurwitz quadratic means instability from U -> 0+",

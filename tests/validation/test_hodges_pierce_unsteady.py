@@ -9,6 +9,7 @@ higher" than Peters (benchmarks.md), so within 1.5 % of it; the two frequency-do
 solve the same harmonic equation at g = 0 and must agree to 1e-4.
 """
 
+import numpy as np
 import pytest
 
 from tests.validation_registry import validation
@@ -81,14 +82,17 @@ def test_theodorsen_within_peters_band(name, request):
 
 
 @validation(kind="property", source="Kronecker-sum boundary of the finite-state systems (Guckenheimer et al. 1997)",
-            tolerance="1e-6 relative: the refined sweep crossing is converged to 1e-10")
+            tolerance="1e-6 relative: the crossing refined on the sweep alone against the bialternate boundary")
 @pytest.mark.parametrize("aero", [Peters(states=6), Jones(), Peters(states=4)], ids=["peters6", "jones", "peters4"])
 def test_finite_state_exact_boundary_equals_refined_sweep(section, aero):
     result = PMethod().analyze(section, aero, FLOW, Classifier())
     flutter = [p for p in exact_boundary(aero.system(section, 1.0)) if p.kind == "flutter" and p.direction > 0]
-    assert result.exact_flutter_speed == pytest.approx(flutter[0].speed, rel=1e-12)
-    assert result.flutter_speed == pytest.approx(flutter[0].speed, rel=1e-6)
-    assert result.flutter_frequency == pytest.approx(flutter[0].frequency, rel=1e-6)
+    assert result.sweep_flutter_speed == pytest.approx(flutter[0].speed, rel=1e-6)
+    # The branch the sweep names has the exact neutral frequency inside the grid step of the crossing.
+    onset = next(c for c in result.crossings if c.kind == "flutter" and c.direction > 0)
+    k = int(np.searchsorted(result.sweep.speeds, onset.speed)) - 1
+    lo, hi = sorted(np.abs(result.sweep.frequency[k:k + 2, onset.mode]))
+    assert lo * (1 - 1e-9) <= flutter[0].frequency <= hi * (1 + 1e-9)
 
 
 @validation(kind="validation", source="benchmarks.md sec. 1: U_D/(b w_a) = sqrt(8), independent of the unsteady model (C)",

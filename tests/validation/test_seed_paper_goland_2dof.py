@@ -39,7 +39,7 @@ def test_goland_2dof_paper_preset_speed_and_frequency():
     result = analyze(_section(preset["mapping"]), aero=preset["aero"], flow=_flow())
     assert result.flutter_speed == pytest.approx(107.0, rel=0.01)
     assert result.flutter_frequency_hz == pytest.approx(21.6, rel=0.01)
-    assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-8)
+    assert result.sweep_flutter_speed == pytest.approx(result.exact_flutter_speed, rel=1e-8)
     assert not result.unstable_from_zero
 
 

@@ -259,7 +259,9 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
         if e_lo == 0.0 or e_hi == 0.0 or np.sign(e_lo) == np.sign(e_hi):
             continue
         root = brentq(excess, lo, hi, args=(level,), xtol=xtol, rtol=4 * EPS)
-        estimate = _newton_to_neutral(system, root, guess, lo, hi)
+        # The estimate may leave the step by up to its length: a slow branch can cross zero one
+        # step before it passes the instability threshold.
+        estimate = _newton_to_neutral(system, root, guess, 2.0 * lo - hi, 2.0 * hi - lo)
         # The next, lower level is bracketed by this root and a point beyond the Newton estimate
         # on the stable side, where the round-off of sigma is far below it.
         side = 1.0 if e_lo < 0.0 else -1.0
