@@ -235,8 +235,10 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
     bracketed between :math:`U_\\tau` and a point beyond the Newton estimate on the stable side
     (by ``probe`` U at least), where the round-off of :math:`\\sigma` is far below it. The final
     Newton step leaves an error of order :math:`(\\theta|\\lambda| / \\sigma')^2` for a crossing
-    linear in U; for a defective crossing (:math:`\\sigma \\propto \\sqrt{U - U_c}`) the root of
-    the threshold is itself that close. The crossing may lie slightly outside the step when the
+    linear in U. A defective crossing (:math:`\\sigma \\propto \\sqrt{U - U_c}`, an undamped
+    coalescence) is located to the zone below :math:`U_c` where the round-off of the nearly
+    defective pair, :math:`\\epsilon|\\lambda| / (c\\sqrt{U_c - U})`, exceeds the lower level: a
+    relative 2e-10 for the steady Hodges & Pierce section. The crossing may lie slightly outside the step when the
     branch is positive below the threshold at its stable end; it never lies below U = 0.
 
     Returns
