@@ -57,9 +57,11 @@ class Crossing:
 def find_crossings(system: PolynomialSystem, sweep: Sweep, tolerances: Tolerances = DEFAULT_TOLERANCES) -> list[Crossing]:
     """Every refined damping sign change of every branch in the sweep, ascending in speed.
 
-    Conjugate partners of reported modes are skipped (they cross at the same speed); a crossing
-    whose root is real there (:func:`~wingflutter.core.tolerances.is_real_root`) is a
-    ``"divergence"``.
+    Each change of :func:`~wingflutter.core.tolerances.is_unstable` of a branch between two grid
+    speeds is refined by :func:`~wingflutter.numerics.boundary.refine_crossing`. Conjugate
+    partners of reported modes are skipped (they cross at the same speed); a crossing whose root
+    has :math:`|\\omega| \\le` ``tolerances.zero_frequency`` :math:`|\\lambda|_{max}` there is a
+    ``"divergence"``. ``sweep_speed`` of each crossing equals its ``speed``.
     """
     unstable = is_unstable(sweep.eigenvalues, tolerances)
     lam = sweep.eigenvalues
@@ -158,8 +160,9 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
         exact point of its kind nearest to it inside its grid step, keeping its own speed as
         ``sweep_speed``; an onset at U = 0 from a branch neutral there (an undamped structure in
         still air) is exactly U = 0. An exact point with no sweep crossing and a nonzero
-        direction (a flutter region narrower than one grid step) is a crossing of the branch
-        nearest its neutral root.
+        direction (a flutter region narrower than one grid step, or one whose growth never passes
+        the instability threshold on the grid) is a crossing of the branch nearest its neutral
+        root.
     notes : list of str
         A note for every sweep crossing that has no exact point or lies farther than
         ``tolerances.cross_check`` (relative) from it, and one for the flutter regions that the
@@ -194,8 +197,9 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
     out += [_unresolved_crossing(system, sweep, p, tolerances) for p in missed]
     if any(p.kind == "flutter" for p in missed):
         regions = ", ".join(f"{p.speed:.6g}" for p in missed if p.kind == "flutter")
-        notes.append(f"the grid (step {np.max(np.diff(speeds)):.6g} m/s) stepped over a flutter region narrower than one step; "
-                     f"its exact boundary points (U = {regions} m/s) are reported as crossings")
+        notes.append(f"the grid (step {np.max(np.diff(speeds)):.6g} m/s) stepped over a flutter region narrower than one step, "
+                     f"or one whose growth stays below the instability threshold at every grid speed; its exact boundary "
+                     f"points (U = {regions} m/s) are reported as crossings")
     out.sort(key=lambda c: (c.speed, c.mode))
     return _dedupe(out, tolerances), notes
 

@@ -261,14 +261,18 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
         if e_lo == 0.0 or e_hi == 0.0 or np.sign(e_lo) == np.sign(e_hi):
             continue
         root = brentq(excess, lo, hi, args=(level,), xtol=xtol, rtol=4 * EPS)
-        # The estimate may leave the step by up to its length: a slow branch can cross zero one
-        # step before it passes the instability threshold.
-        estimate = _newton_to_neutral(system, root, guess, 2.0 * lo - hi, 2.0 * hi - lo)
+        # The estimate may leave the step: a slow branch can cross zero steps before it passes
+        # the instability threshold.
+        estimate = _newton_to_neutral(system, root, guess, 0.0, 2.0 * hi)
         # The next, lower level is bracketed by this root and a point beyond the Newton estimate
-        # on the stable side, where the round-off of sigma is far below it.
+        # on the stable side, where the round-off of sigma is far below it (the reach doubles
+        # until it is, at most to U = 0 or twice the distance to zero).
         side = 1.0 if e_lo < 0.0 else -1.0
         reach = max(abs(root - estimate[0]), tolerances.probe * abs(root))
         beyond = max(estimate[0] - side * reach, 0.0)
+        while excess(beyond, tolerances.probe_growth) >= 0.0 and 0.0 < beyond and reach < 2.0 * abs(root):
+            reach *= 2.0
+            beyond = max(estimate[0] - side * reach, 0.0)
         lo, hi = min(beyond, root), max(beyond, root)
     if estimate is None:
         # No change of the growth sign in the step (the caller's bracket touches a threshold):
@@ -510,7 +514,7 @@ def exact_boundary(system: PolynomialSystem, tolerances: Tolerances = DEFAULT_TO
         raise ValueError("exact flutter boundary of undamped systems with more than 2 DOF is not available; use the sweep")
     else:
         flutter = kronecker_flutter_speeds(system, tolerances=tolerances)
-    points = [BoundaryPoint(speed=u, frequency=w, kind="flutter", direction=_direction(system, u, "flutter", tolerances))
+    points = [BoundaryPoint(speed=u, frequency=w, kind="flutter", direction=_direction(system, u, "flutter", tolerances, w))
               for u, w in flutter]
     return sorted(points + divergence_points(system, tolerances), key=lambda p: (p.speed, p.kind))
 
@@ -554,9 +558,31 @@ def _probe_unstable(system: PolynomialSystem, u: float, kind: str, tolerances: T
     return bool(np.any(values.real[pick] > tolerances.round_off_margin * noise[pick]))
 
 
-def _direction(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances) -> int:
-    offset = tolerances.probe * u
-    return int(_probe_unstable(system, u + offset, kind, tolerances)) - int(_probe_unstable(system, u - offset, kind, tolerances))
+def _direction(system: PolynomialSystem, u: float, kind: str, tolerances: Tolerances, frequency: float = 0.0) -> int:
+    """+1 if the system loses stability of the kind at the boundary point u [m/s], -1 if it regains it, 0 if neither.
+
+    Damped systems: the neutral root (nearest i ``frequency`` [rad/s]) crosses simply, so the
+    sign of :math:`\\mathrm{Re}\\, d\\lambda/dU = \\mathrm{Re}\\, w^H A'(U) v / w^H v` decides, unless
+    another root of the kind is already unstable there or the root only touches (a derivative
+    within ``probe_growth`` |lambda|_max / U of zero). Undamped systems cross defectively
+    (:math:`\\sigma \\propto \\sqrt{U - U_c}`, no derivative): the roots of the kind at
+    U (1 -+ ``probe``) decide.
+    """
+    if system.undamped:
+        offset = tolerances.probe * u
+        return int(_probe_unstable(system, u + offset, kind, tolerances)) - int(_probe_unstable(system, u - offset, kind, tolerances))
+    matrix = system.matrix(u)
+    values, left, right = scipy.linalg.eig(matrix, left=True, right=True)
+    scale = float(eigenvalue_scale(values)[0])
+    j = int(np.argmin(np.abs(values - 1j * frequency)))
+    w, v = left[:, j], right[:, j]
+    slope = ((w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v)).real
+    real = np.abs(values.imag) <= tolerances.real_root * scale
+    others = (~real if kind == "flutter" else real) & (np.abs(values - np.conj(values[j])) > tolerances.real_root * scale)
+    others[j] = False
+    if np.any(values.real[others] > tolerances.unstable * scale) or abs(slope) * u <= tolerances.probe_growth * scale:
+        return 0
+    return 1 if slope > 0.0 else -1
 
 
 def hurwitz_quadratic(form: SecondOrderForm) -> tuple[tuple[float, float, float], bool]:
