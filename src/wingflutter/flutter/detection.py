@@ -77,7 +77,7 @@ def find_crossings(system: PolynomialSystem, sweep: Sweep, tolerances: Tolerance
             # Against the scale of the step's ends: at the root itself every root may be near zero
             # (a free plunge's pitch divergence).
             real = abs(value.imag) <= tolerances.zero_frequency * float(np.max(eigenvalue_scale(lam[k:k + 2])))
-            mode, name = _branch_name(sweep, branch)
+            mode, name = branch_name(sweep, branch)
             direction = 1 if unstable[k + 1, branch] else -1
             kind = "divergence" if real else "flutter"
             out.append(Crossing(speed, 0.0 if real else abs(value.imag), mode, name, direction, kind, speed))
@@ -92,8 +92,8 @@ def _interpolated(sweep: Sweep, branch: int, k: int):
     return lambda u: l0 + (u - u0) / (u1 - u0) * (l1 - l0)
 
 
-def _branch_name(sweep: Sweep, branch: int) -> tuple[int, str]:
-    """(index into the reported modes or -1, name) of a branch."""
+def branch_name(sweep: Sweep, branch: int) -> tuple[int, str]:
+    """(index into the reported modes or -1, name) of a branch (column of the sweep)."""
     reported = {int(j): i for i, j in enumerate(sweep.modes)}
     mode = reported.get(branch, -1)
     return mode, sweep.mode_names[mode] if mode >= 0 else f"branch {branch}"
@@ -174,7 +174,7 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
         if c.kind not in kinds:
             out.append(c)
             continue
-        k = min(max(int(np.searchsorted(speeds, c.sweep_speed, side="right")) - 1, 0), speeds.size - 2)
+        k = _step_of(speeds, c.sweep_speed)
         if _onset_from_still_air(sweep, c, k, tolerances):
             out.append(replace(c, speed=0.0, frequency=abs(float(sweep.eigenvalues[0, _branch_of(sweep, c)].imag))))
             continue
@@ -202,6 +202,11 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
                      f"points (U = {regions} m/s) are reported as crossings")
     out.sort(key=lambda c: (c.speed, c.mode))
     return _dedupe(out, tolerances), notes
+
+
+def _step_of(speeds: np.ndarray, u: float) -> int:
+    """Index k of the grid step [speeds[k], speeds[k + 1]] that holds u [m/s] (the first or last one outside)."""
+    return min(max(int(np.searchsorted(speeds, u, side="right")) - 1, 0), speeds.size - 2)
 
 
 def _branch_of(sweep: Sweep, crossing: Crossing) -> int:
@@ -232,11 +237,11 @@ def _unresolved_crossing(system: PolynomialSystem, sweep: Sweep, point: Boundary
     lam = np.linalg.eigvals(system.matrix(point.speed))
     root = lam[np.argmin(np.abs(lam - 1j * point.frequency))]
     speeds = sweep.speeds
-    k = min(max(int(np.searchsorted(speeds, point.speed, side="right")) - 1, 0), speeds.size - 2)
+    k = _step_of(speeds, point.speed)
     t = (point.speed - speeds[k]) / (speeds[k + 1] - speeds[k])
     row = sweep.eigenvalues[k] + t * (sweep.eigenvalues[k + 1] - sweep.eigenvalues[k])
     distance = np.abs(row - root) + np.where(row.imag < 0.0, np.inf if point.kind == "flutter" else 0.0, 0.0)
-    mode, name = _branch_name(sweep, int(np.argmin(distance)))
+    mode, name = branch_name(sweep, int(np.argmin(distance)))
     return Crossing(point.speed, point.frequency, mode, name, point.direction, point.kind, None)
 
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from wingflutter.core.tolerances import Tolerances, is_real_root, is_unstable
-from wingflutter.flutter.detection import Coalescence, closest_approach, find_crossings, on_boundary, unstable_at_start
+from wingflutter.flutter.detection import Coalescence, branch_name, closest_approach, find_crossings, on_boundary, unstable_at_start
 from wingflutter.flutter.result import FlutterResult, humps_from, reference_of
 from wingflutter.numerics.boundary import (divergence_points, divergence_speeds, exact_boundary, first_flutter_speed_2dof,
                                            singular_at_every_speed)
@@ -213,9 +213,7 @@ def _unstable_start(sweep, from_zero: bool, tol: Tolerances):
     if lam[row, branch].imag < 0.0:
         # The upper member of the pair names the mode.
         branch = int(np.argmin(np.abs(lam[row] - np.conj(lam[row, branch]))))
-    reported = {int(j): i for i, j in enumerate(sweep.modes)}
-    mode = reported.get(branch, -1)
-    name = sweep.mode_names[mode] if mode >= 0 else f"branch {branch}"
+    mode, name = branch_name(sweep, branch)
     speed = float(sweep.speeds[0])
     frequency = float(abs(lam[0, branch].imag))
     if from_zero:

@@ -284,15 +284,24 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
 
 def _newton_to_neutral(system: PolynomialSystem, u: float, guess, lo: float, hi: float) -> tuple[float, complex]:
     """One Newton step on Re lambda(U) from ``u`` for the eigenvalue nearest ``guess(u)``, kept in [lo, hi] and U >= 0."""
-    values, left, right = scipy.linalg.eig(system.matrix(u), left=True, right=True)
-    j = int(np.argmin(np.abs(values - guess(u))))
-    w, v = left[:, j], right[:, j]
-    slope = (w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v)
+    values, j, slope = _root_and_slope(system, u, guess(u))
     if not (np.isfinite(slope) and slope.real != 0.0):
         return float(u), complex(values[j])
     u = float(np.clip(u - values[j].real / slope.real, max(min(lo, hi), 0.0), max(lo, hi)))
     lam = np.linalg.eigvals(system.matrix(u))
     return u, complex(lam[np.argmin(np.abs(lam - values[j]))])
+
+
+def _root_and_slope(system: PolynomialSystem, u: float, target: complex) -> tuple[np.ndarray, int, complex]:
+    """Eigenvalues of A(u) [1/s], the index of the one nearest ``target``, and its d lambda/dU [1/m].
+
+    First-order perturbation: :math:`d\\lambda/dU = w^H A'(U) v / w^H v` with the left and right
+    eigenvectors w, v and :math:`A'(U) = A_1 + 2 U A_2`.
+    """
+    values, left, right = scipy.linalg.eig(system.matrix(u), left=True, right=True)
+    j = int(np.argmin(np.abs(values - target)))
+    w, v = left[:, j], right[:, j]
+    return values, j, complex((w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v))
 
 
 def _polished_hopf(system: PolynomialSystem, u: float, window: float, tolerances: Tolerances) -> tuple[float, float] | None:
@@ -571,12 +580,9 @@ def _direction(system: PolynomialSystem, u: float, kind: str, tolerances: Tolera
     if system.undamped:
         offset = tolerances.probe * u
         return int(_probe_unstable(system, u + offset, kind, tolerances)) - int(_probe_unstable(system, u - offset, kind, tolerances))
-    matrix = system.matrix(u)
-    values, left, right = scipy.linalg.eig(matrix, left=True, right=True)
+    values, j, slope = _root_and_slope(system, u, 1j * frequency)
+    slope = slope.real
     scale = float(eigenvalue_scale(values)[0])
-    j = int(np.argmin(np.abs(values - 1j * frequency)))
-    w, v = left[:, j], right[:, j]
-    slope = ((w.conj() @ ((system.a1 + 2.0 * u * system.a2) @ v)) / (w.conj() @ v)).real
     real = np.abs(values.imag) <= tolerances.real_root * scale
     others = (~real if kind == "flutter" else real) & (np.abs(values - np.conj(values[j])) > tolerances.real_root * scale)
     others[j] = False
