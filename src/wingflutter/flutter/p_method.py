@@ -70,15 +70,8 @@ class PMethod:
         flutter = [c for c in crossings if c.kind == "flutter" and c.direction > 0]
         first = flutter[0] if flutter else None
         from_zero = _unstable_from_zero(system, sweep, exact, tol)
-        speed = frequency = mode_name = None
-        mode_index = None if first is None else first.mode
-        start = float(sweep.speeds[0])
-        if from_zero or (start > 0.0 and _oscillatory_unstable(sweep.eigenvalues[0], tol).any()
-                         and (first is None or first.speed > start)):
-            speed, frequency, mode_name, mode_index, note = _unstable_start(sweep, from_zero, tol)
-            notes.append(note)
-        elif first is not None:
-            speed, frequency, mode_name = first.speed, first.frequency, first.mode_name
+        speed, frequency, mode_name, mode_index, note = _flutter_point(sweep, first, from_zero, tol)
+        notes += [note] if note else []
         coal = closest_approach(sweep, mode_index if mode_index is not None and mode_index >= 0 else None, tol)
         if system.undamped and first is not None and coal is not None:
             # Without damping the frequencies coalesce exactly where the damping departs from zero.
@@ -103,6 +96,22 @@ class PMethod:
             notes=tuple(notes),
             sweep_flutter_speed=onsets[0].sweep_speed if onsets else None,
         )
+
+
+def _flutter_point(sweep, first, from_zero: bool, tol: Tolerances):
+    """(speed, frequency, mode name, mode index, note) of the reported flutter point (Nones if none).
+
+    The first destabilising flutter crossing, unless the sweep starts unstable: from U -> 0+, or
+    at speed_min > 0 with an oscillatory root unstable there before any crossing
+    (:func:`_unstable_start`).
+    """
+    start = float(sweep.speeds[0])
+    inside = start > 0.0 and _oscillatory_unstable(sweep.eigenvalues[0], tol).any() and (first is None or first.speed > start)
+    if from_zero or inside:
+        return _unstable_start(sweep, from_zero, tol)
+    if first is not None:
+        return first.speed, first.frequency, first.mode_name, first.mode, None
+    return None, None, None, None, None
 
 
 def _exact_points(system, exact, tol: Tolerances):

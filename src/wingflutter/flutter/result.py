@@ -85,8 +85,8 @@ class FlutterResult:
         the sweep with the exact boundary).
     sweep_flutter_speed : float or None
         The first destabilising flutter crossing refined on the tracked sweep alone [m/s]: the
-        independent check of the exact boundary (None where the sweep has none, or the method
-        has no exact boundary).
+        independent check of the exact boundary (None where the sweep has none, and for the
+        frequency-domain methods).
     """
 
     flutter_speed: float | None
