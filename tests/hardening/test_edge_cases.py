@@ -74,7 +74,7 @@ def check_common(result, section, aero, density=1.0, tracking_tol=1e-6):
     coarse = np.linspace(speeds[0], speeds[-1], 101)
     assert tracking_mismatch(system, coarse) <= tracking_tol
     if result.flutter_speed is not None and not result.unstable_from_zero and speeds[0] == 0.0:
-        assert result.exact_flutter_speed == pytest.approx(result.flutter_speed, rel=1e-8)
+        assert result.sweep_flutter_speed == pytest.approx(result.exact_flutter_speed, rel=1e-8)
     # Closed form U_D^2 = k_alpha / (C_La rho b^2 (1/2 + a)) of det(K + U^2 K_a) = 0; none for a <= -1/2.
     arm = 0.5 + section.elastic_axis
     if arm > 0.0:

@@ -87,6 +87,12 @@ class FlutterResult:
     mechanism_inputs : MechanismInputs or None
         The participating modes, their closest relative separation up to U_F, its speed and the
         tolerance that decided ``mechanism``.
+        Plain-language remarks for the user (model limitations, paper choices, disagreements of
+        the sweep with the exact boundary).
+    sweep_flutter_speed : float or None
+        The first destabilising flutter crossing refined on the tracked sweep alone [m/s]: the
+        independent check of the exact boundary (None where the sweep has none, and for the
+        frequency-domain methods).
     """
 
     flutter_speed: float | None
@@ -104,6 +110,7 @@ class FlutterResult:
     model: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     mechanism_inputs: MechanismInputs | None = None
+    sweep_flutter_speed: float | None = None
 
     @property
     def flutter_frequency_hz(self) -> float | None:
@@ -155,6 +162,7 @@ class FlutterResult:
             "coalescence_relative_separation": None if coal is None else _none_if_nan(coal.relative_separation),
             "divergence_speed": _none_if_nan(self.divergence_speed),
             "exact_flutter_speed": _none_if_nan(self.exact_flutter_speed),
+            "sweep_flutter_speed": _none_if_nan(self.sweep_flutter_speed),
             "unstable_from_zero": self.unstable_from_zero,
             "crossings": [
                 {
