@@ -40,7 +40,7 @@ from scipy.optimize import brentq
 
 from wingflutter.core.validate import InputError, positive_int
 from wingflutter.flutter.detection import Crossing
-from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
+from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.flutter.pk import coalescence_on, divergence_from_static, in_vacuo
 from wingflutter.core.sweep import Sweep
@@ -155,29 +155,17 @@ class KMethod:
         first = flutter[0] if flutter else None
         sweep = _on_grid(speeds, u, omega, g, vec, names, fd, ks)
         coal = coalescence_on(sweep, None if first is None else first.mode)
-        mechanism, mechanism_inputs = classifier.mechanism(
-            sweep, None if first is None else first.speed, None if first is None else first.mode_name)
         notes = []
         if np.any(fd.damping):
             notes.append("the k method ignores the viscous structural damping matrix D; only the artificial damping g is modelled")
         if u[-1].min() < speeds[-1] or u[0].max() > max(speeds[0], 1e-3 * speeds[-1]):
             notes.append("the k grid does not cover the whole speed range for every mode; V-g curves are left blank there")
-        return FlutterResult(
-            flutter_speed=None if first is None else first.speed,
-            flutter_frequency=None if first is None else first.frequency,
-            flutter_mode=None if first is None else first.mode_name,
-            mechanism=mechanism,
-            coalescence=coal,
-            divergence_speed=divergence_from_static(fd),
-            crossings=tuple(crossings),
-            humps=humps_from(crossings),
-            unstable_from_zero=bool(first is not None and np.all(g[0] > 0.0)),
-            exact_flutter_speed=None,
-            reference=reference,
-            sweep=sweep,
-            model={**self.describe(), "coalescence_tolerance": classifier.coalescence_tolerance},
-            notes=tuple(notes),
-            mechanism_inputs=mechanism_inputs,
+        return interpret(
+            sweep=sweep, crossings=crossings, speed=None if first is None else first.speed,
+            frequency=None if first is None else first.frequency, mode_name=None if first is None else first.mode_name,
+            coalescence=coal, divergence_speed=divergence_from_static(fd),
+            unstable_from_zero=first is not None and np.all(g[0] > 0.0), reference=reference, classifier=classifier,
+            model=self.describe(), notes=notes,
         )
 
 

@@ -41,7 +41,7 @@ from scipy.optimize import brentq
 from wingflutter.core.validate import InputError, positive, positive_int
 from wingflutter.core.tolerances import is_unstable
 from wingflutter.flutter.detection import Crossing, closest_approach
-from wingflutter.flutter.result import FlutterResult, Reference, humps_from, reference_of
+from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.state_space import first_order_matrix
 from wingflutter.core.sweep import Sweep
@@ -353,28 +353,12 @@ class PK:
                 )
                 speed = frequency = mode_name = None
         coal = coalescence_on(sweep, None if first is None else first.mode, sweep.converged)
-        mechanism, mechanism_inputs = classifier.mechanism(sweep, speed, mode_name)
-        return FlutterResult(
-            flutter_speed=speed,
-            flutter_frequency=frequency,
-            flutter_mode=mode_name,
-            mechanism=mechanism,
-            coalescence=coal,
-            divergence_speed=divergence_from_static(fd),
-            crossings=tuple(crossings),
-            humps=humps_from(crossings),
-            unstable_from_zero=from_zero,
-            exact_flutter_speed=None,
-            reference=reference,
-            sweep=sweep,
-            model={
-                **self.describe(),
-                "coalescence_tolerance": classifier.coalescence_tolerance,
-                "converged": bool(sweep.converged.all()) and not refine_failed,
-                "unconverged_points": int(bad.sum()),
-            },
-            notes=tuple(notes),
-            mechanism_inputs=mechanism_inputs,
+        return interpret(
+            sweep=sweep, crossings=crossings, speed=speed, frequency=frequency, mode_name=mode_name, coalescence=coal,
+            divergence_speed=divergence_from_static(fd), unstable_from_zero=from_zero, reference=reference,
+            classifier=classifier, notes=notes,
+            model={**self.describe(), "converged": bool(sweep.converged.all()) and not refine_failed,
+                   "unconverged_points": int(bad.sum())},
         )
 
 

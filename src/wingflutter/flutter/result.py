@@ -248,3 +248,50 @@ def humps_from(crossings) -> tuple[tuple[float, float, str], ...]:
         elif c.mode_name in open_at:
             out.append((open_at.pop(c.mode_name), c.speed, c.mode_name))
     return tuple(out)
+
+
+def interpret(*, sweep: Sweep, crossings, speed, frequency, mode_name, coalescence, divergence_speed,
+              unstable_from_zero: bool, reference: Reference, classifier, model: dict, notes=(),
+              exact_flutter_speed=None, sweep_flutter_speed=None) -> FlutterResult:
+    """The :class:`FlutterResult` of any method: one place that applies the mechanism rule and the humps.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The method's tracked sweep.
+    crossings : sequence of Crossing
+        Every refined damping crossing, ascending in speed.
+    speed, frequency, mode_name
+        The reported flutter point: U_F [m/s], omega_F [rad/s] and the branch name (None if none).
+    coalescence : Coalescence or None
+    divergence_speed : float or None
+        U_D [m/s].
+    unstable_from_zero : bool
+    reference : Reference
+    classifier : Classifier
+        Decides the mechanism from the sweep (:meth:`~wingflutter.flutter.classify.Classifier.mechanism`).
+    model : dict
+        Options of the model and method; the classifier's tolerance is added.
+    notes : sequence of str
+    exact_flutter_speed, sweep_flutter_speed : float or None
+        The exact boundary [m/s] and the sweep's own refined crossing [m/s] (state-space methods).
+    """
+    mechanism, inputs = classifier.mechanism(sweep, speed, mode_name)
+    return FlutterResult(
+        flutter_speed=speed,
+        flutter_frequency=frequency,
+        flutter_mode=mode_name,
+        mechanism=mechanism,
+        coalescence=coalescence,
+        divergence_speed=divergence_speed,
+        crossings=tuple(crossings),
+        humps=humps_from(crossings),
+        unstable_from_zero=bool(unstable_from_zero),
+        exact_flutter_speed=exact_flutter_speed,
+        reference=reference,
+        sweep=sweep,
+        model={**model, "coalescence_tolerance": classifier.coalescence_tolerance},
+        notes=tuple(notes),
+        mechanism_inputs=inputs,
+        sweep_flutter_speed=sweep_flutter_speed,
+    )
