@@ -171,9 +171,9 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
         the instability threshold on the grid) is a crossing of the branch nearest its neutral
         root.
     notes : list of str
-        A note for every sweep crossing that has no exact point or lies farther than
-        ``tolerances.cross_check`` (relative) from it, and one for the flutter regions that the
-        grid stepped over.
+        A note for every sweep crossing that has no exact point (such a crossing is dropped: the
+        exact boundary is complete for its kind) or lies farther than ``tolerances.cross_check``
+        (relative) from it, and one for the flutter regions that the grid stepped over.
     """
     speeds = sweep.speeds
     out, notes, used = [], [], set()
@@ -188,9 +188,9 @@ def on_boundary(system: PolynomialSystem, sweep: Sweep, crossings, points, kinds
         slack = tolerances.cross_check * speeds[k + 1]
         near = [i for i, p in enumerate(points) if p.kind == c.kind and speeds[k] - slack <= p.speed <= speeds[k + 1] + slack]
         if not near:
-            out.append(c)
+            # The exact boundary is complete for this kind: it decides, the sweep only names branches.
             notes.append(f"the sweep's {c.kind} crossing of {c.mode_name} at U = {c.speed:.9g} m/s has no exact boundary "
-                         "point in its grid step; it is reported as refined on the sweep")
+                         "point in its grid step; the exact boundary stands and the crossing is not reported")
             continue
         i = min(near, key=lambda i: abs(points[i].speed - c.sweep_speed))
         used.add(i)
