@@ -69,28 +69,55 @@ from wingflutter.core.validate import InputError
 # 1e-9 away from a symmetric layout, is 1e-9 of its terms).
 CANCELLATION = 4096 * np.finfo(float).eps
 
+# The kernel's constants as numpy scalars, so that a value :func:`_where` picks for one design keeps
+# numpy's floating-point semantics (a division by zero gives inf, not an exception).
+_ZERO, _ONE, _NAN = np.float64(0.0), np.float64(1.0), np.float64(np.nan)
+
+
+def _where(condition, a, b):
+    """``np.where(condition, a, b)``; a plain choice where all three are numpy scalars (one design).
+
+    One design's entries are numpy scalars, on which the kernel's operators run at scalar speed
+    (tens of nanoseconds), while ``np.where`` converts them to arrays and back (microseconds, and
+    the kernel makes dozens of choices). Both evaluate both alternatives and pick the same value.
+    """
+    if isinstance(condition, np.generic) and isinstance(a, np.generic) and isinstance(b, np.generic):
+        return a if condition else b
+    return np.where(condition, a, b)
+
+
+def _floats(x):
+    """x as float64: a numpy float64 scalar stays a scalar (``np.asarray`` would make it 0-d)."""
+    return x if isinstance(x, np.float64) else np.asarray(x, dtype=float)
+
 
 def cancelled(plus, minus):
-    """sum(plus) - sum(minus) (arrays), exactly 0 where it is only the round-off of a cancellation.
+    """sum(plus) - sum(minus) (numpy arrays or scalars), exactly 0 where it is only the round-off of a cancellation.
 
     Complex terms (complex-step derivatives) have only their real part snapped: the imaginary
-    part is the derivative, which a cancellation of the value does not make zero.
+    part is the derivative, which a cancellation of the value does not make zero. Operators and
+    attributes rather than numpy functions, so that one design (numpy scalars) stays scalar.
     """
-    total, size = plus[0], np.abs(np.real(plus[0]))
+    total, size = plus[0], abs(plus[0].real)
     for t in plus[1:]:
         total = total + t
-        size = size + np.abs(np.real(t))
+        size = size + abs(t.real)
     for t in minus:
         total = total - t
-        size = size + np.abs(np.real(t))
-    noise = np.abs(np.real(total)) <= CANCELLATION * size
-    if np.iscomplexobj(total):
-        return total - noise * np.real(total)
-    return np.where(noise, 0.0, total)
+        size = size + abs(t.real)
+    noise = abs(total.real) <= CANCELLATION * size
+    if total.dtype.kind == "c":
+        return total - noise * total.real
+    return _where(noise, _ZERO, total)
 
 
 def _entries(x):
-    return x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1]
+    """The four entries (11, 12, 21, 22) of matrices (..., 2, 2); numpy scalars for one matrix.
+
+    ``[()]`` turns the 0-d views an Ellipsis index gives for one matrix into scalars (and is a
+    plain view for arrays of designs): scalar arithmetic costs a fraction of 0-d array arithmetic.
+    """
+    return x[..., 0, 0][()], x[..., 0, 1][()], x[..., 1, 0][()], x[..., 1, 1][()]
 
 
 def _det(x):
@@ -132,7 +159,7 @@ class Quartic:
     @property
     def even(self) -> np.ndarray:
         """True where the quartic is even in s (no odd terms at any speed): the biquadratic boundary."""
-        return (np.real(self.a3) == 0.0) & (np.real(self.c1) == 0.0) & (np.real(self.c3) == 0.0)
+        return (self.a3.real == 0.0) & (self.c1.real == 0.0) & (self.c3.real == 0.0)
 
     def at(self, speed):
         """(a4, a3 U, a2, a1, a0): the coefficients of s^4 .. s^0 at speed U [m/s]."""
@@ -169,13 +196,14 @@ def boundary_quadratic(q: Quartic):
     a4, a3, b0, b2, c1, c3, d0, d2, d4 = (q.a4, q.a3, q.b0, q.b2, q.c1, q.c3, q.d0, q.d2, q.d4)
     even = q.even
     # Each form only where some design needs it (a whole batch of one model needs one).
-    odd = None if np.all(even) else _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4)
+    n_even = np.count_nonzero(even)
+    odd = None if n_even == even.size else _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4)
     four = 4.0 * a4
-    discriminant = None if not np.any(even) else (
+    discriminant = None if n_even == 0 else (
         cancelled((b0 * b0,), (four * d0,)), cancelled((2.0 * b0 * b2,), (four * d2,)), cancelled((b2 * b2,), (four * d4,)))
     if odd is None or discriminant is None:
         return odd or discriminant
-    return tuple(np.where(even, e, o) for e, o in zip(discriminant, odd))
+    return tuple(_where(even, e, o) for e, o in zip(discriminant, odd))
 
 
 def _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4):
@@ -195,19 +223,19 @@ def quadratic_roots(p0, p1, p2):
         NaN where a root is absent (complex, or no quadratic); a double root appears once, with
         slope 0. The slope signs are exact: :math:`\\pm\\sqrt{p_1^2 - 4p_2p_0}` by construction.
     """
-    p0, p1, p2 = np.broadcast_arrays(*(np.asarray(p, dtype=float) for p in (p0, p1, p2)))
+    p0, p1, p2 = _floats(p0), _floats(p1), _floats(p2)
     # A power-of-two scale (exact) keeps p1 * p1 finite for extreme but finite coefficients.
-    scale = 1.0 / _power_of_two(np.maximum(np.maximum(np.abs(p0), np.abs(p1)), np.abs(p2)))
+    scale = 1.0 / _power_of_two(np.maximum(np.maximum(abs(p0), abs(p1)), abs(p2)))
     p0, p1, p2 = p0 * scale, p1 * scale, p2 * scale
     with np.errstate(divide="ignore", invalid="ignore"):
         disc = cancelled((p1 * p1,), (4.0 * p2 * p0,))
-        signed = np.copysign(np.sqrt(np.where(disc >= 0.0, disc, np.nan)), p1)
+        signed = np.copysign(np.sqrt(_where(disc >= 0.0, disc, _NAN)), p1)
         t = -0.5 * (p1 + signed)
         quadratic = p2 != 0.0
-        first = np.where(quadratic, t / p2, -p0 / p1)
-        second = np.where(quadratic & (disc > 0.0), p0 / t, np.nan)
-        slopes = (np.where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed))
-    return tuple(np.where(np.isfinite(x), x, np.nan) for x in (first, second)), slopes
+        first = _where(quadratic, t / p2, -p0 / p1)
+        second = _where(quadratic & (disc > 0.0), p0 / t, _NAN)
+        slopes = (_where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed))
+    return tuple(_where(np.isfinite(x), x, _NAN) for x in (first, second)), slopes
 
 
 @dataclass(frozen=True)
@@ -237,15 +265,15 @@ def crossings(q: Quartic, p=None) -> Crossings:
     """
     roots, slopes = quadratic_roots(*(boundary_quadratic(q) if p is None else p))
     even = q.even
-    sign = np.where(even, 1.0, np.sign(q.a3))
+    sign = _where(even, _ONE, np.sign(q.a3))
     out = {"w": [], "omega2": [], "direction": []}
-    for w, slope in zip(roots, slopes):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            omega2 = np.where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
-        valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
-        out["w"].append(np.where(valid, w, np.nan))
-        out["omega2"].append(np.where(valid, omega2, np.nan))
-        out["direction"].append(-slope * sign)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for w, slope in zip(roots, slopes):
+            omega2 = _where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
+            valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
+            out["w"].append(_where(valid, w, _NAN))
+            out["omega2"].append(_where(valid, omega2, _NAN))
+            out["direction"].append(-slope * sign)
     return Crossings(**{k: tuple(v) for k, v in out.items()})
 
 
@@ -255,7 +283,7 @@ def unstable_from_zero(q: Quartic, p=None) -> np.ndarray:
     ``p`` is the :func:`boundary_quadratic` of ``q``, if already at hand.
     """
     p0, p1, p2 = boundary_quadratic(q) if p is None else p
-    leading = np.where(p0 != 0.0, p0, np.where(p1 != 0.0, p1, p2))
+    leading = _where(p0 != 0.0, p0, _where(p1 != 0.0, p1, p2))
     return ~q.even & ((q.a3 <= 0.0) | (q.c1 <= 0.0) | (leading < 0.0))
 
 
@@ -306,14 +334,14 @@ def _power_of_two(x, root: int = 1):
     Read from the exponent bits of the IEEE 754 double (an order of magnitude faster than
     ``frexp``/``ldexp``); exact to build and to apply.
     """
-    biased = np.asarray(x, dtype=float).view(np.int64) >> 52
+    biased = _floats(x).view(np.int64) >> 52
     exponent = (biased - 1023) >> (root - 1)
-    return np.where(biased > 0, ((exponent + 1023) << 52).view(float), 1.0)
+    return _where(biased > 0, ((exponent + 1023) << 52).view(np.float64), _ONE)
 
 
 def _largest(entries):
     """max |Re x_ij| over a matrix's four entries."""
-    x11, x12, x21, x22 = (np.abs(np.real(x)) for x in entries)
+    x11, x12, x21, x22 = (abs(x.real) for x in entries)
     return np.maximum(np.maximum(x11, x12), np.maximum(x21, x22))
 
 
@@ -332,7 +360,7 @@ def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
     at most O(1); all factors are powers of two, so the scaled roots are the exact roots.
     """
     m, c, k, q = (_entries(np.asarray(x)) for x in (mass, damping, stiffness, aero_stiffness))
-    d1, d2 = 1.0 / _power_of_two(np.real(m[0]), 2), 1.0 / _power_of_two(np.real(m[3]), 2)
+    d1, d2 = 1.0 / _power_of_two(m[0].real, 2), 1.0 / _power_of_two(m[3].real, 2)
     d12 = d1 * d2
     coordinates = (d1 * d1, d12, d12, d2 * d2)
     m, k = _scaled(m, coordinates), _scaled(k, coordinates)
@@ -381,8 +409,10 @@ def growing_mode_frequency(mass, damping, stiffness, aero_stiffness, speed) -> n
     return np.abs(np.take_along_axis(lam, fastest[..., None], axis=-1)[..., 0].imag)
 
 
-def first_flutter(form: Normalised, speed_min, speed_max):
+def first_flutter(form: Normalised, speed_min, speed_max, p=None):
     """First destabilising flutter crossing in [speed_min, speed_max] (scaled speeds), per design.
+
+    ``p`` is the :func:`boundary_quadratic` of ``form.quartic``, if already at hand.
 
     Returns
     -------
@@ -393,18 +423,17 @@ def first_flutter(form: Normalised, speed_min, speed_max):
     from_zero : ndarray of bool
     """
     q = form.quartic
-    p = boundary_quadratic(q)
+    p = boundary_quadratic(q) if p is None else p
     found = crossings(q, p)
     lo, hi = speed_min * speed_min, speed_max * speed_max
     with np.errstate(invalid="ignore"):
-        w = [np.where((d > 0.0) & (x >= lo) & (x <= hi), x, np.nan) for x, d in zip(found.w, found.direction)]
-    first = np.fmin(w[0], w[1])
-    w, omega2 = first, np.where(w[0] == first, found.omega2[0], found.omega2[1])
-    with np.errstate(invalid="ignore"):
-        speed, omega = np.sqrt(w), np.sqrt(np.where(np.isnan(w), np.nan, omega2))
-    from_zero = unstable_from_zero(q, p) & (np.asarray(speed_min) == 0.0)
-    if np.any(from_zero):
-        speed, omega = np.where(from_zero, 0.0, speed), np.where(from_zero, growing_mode_at_rest(q), omega)
+        w = [_where((d > 0.0) & (x >= lo) & (x <= hi), x, _NAN) for x, d in zip(found.w, found.direction)]
+        first = np.fmin(w[0], w[1])
+        w, omega2 = first, _where(w[0] == first, found.omega2[0], found.omega2[1])
+        speed, omega = np.sqrt(w), np.sqrt(_where(np.isnan(w), _NAN, omega2))
+    from_zero = unstable_from_zero(q, p) & (_floats(speed_min) == 0.0)
+    if np.count_nonzero(from_zero):
+        speed, omega = _where(from_zero, _ZERO, speed), _where(from_zero, growing_mode_at_rest(q), omega)
     return speed, omega, from_zero
 
 
@@ -414,11 +443,13 @@ def _form_matrices(form: SecondOrderForm):
     return form.mass, form.damping, form.stiffness, form.aero_stiffness
 
 
-def _checked(form: SecondOrderForm) -> Normalised:
+def _checked(form: SecondOrderForm):
+    """The :func:`normalised` form and its :func:`boundary_quadratic`, which must be finite."""
     scaled = normalised(*_form_matrices(form))
-    if not all(np.isfinite(p) for p in boundary_quadratic(scaled.quartic)):
+    p = boundary_quadratic(scaled.quartic)
+    if not all(np.isfinite(x) for x in p):
         raise InputError("the flutter boundary polynomial overflows: the section's numbers are out of floating-point range")
-    return scaled
+    return scaled, p
 
 
 def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, speed_max: float = math.inf):
@@ -429,8 +460,8 @@ def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, spee
     the system is unstable from U -> 0+ and ``speed_min == 0`` (omega the growing mode's still-air
     frequency), and ``None`` if there is no flutter in the range.
     """
-    scaled = _checked(form)
-    speed, omega, _ = first_flutter(scaled, speed_min / scaled.speed_unit, speed_max / scaled.speed_unit)
+    scaled, p = _checked(form)
+    speed, omega, _ = first_flutter(scaled, speed_min / scaled.speed_unit, speed_max / scaled.speed_unit, p)
     if np.isnan(speed):
         return None
     return float(speed * scaled.speed_unit), float(omega * scaled.frequency_unit)
@@ -441,8 +472,8 @@ def flutter_crossings_2dof(form: SecondOrderForm) -> list[tuple[float, float, in
 
     Direction as in :class:`Crossings`; touching points (direction 0) are included.
     """
-    scaled = _checked(form)
-    found = crossings(scaled.quartic)
+    scaled, p = _checked(form)
+    found = crossings(scaled.quartic, p)
     out = [(math.sqrt(w) * float(scaled.speed_unit), math.sqrt(o) * float(scaled.frequency_unit), int(d))
            for w, o, d in zip(found.w, found.omega2, found.direction) if np.isfinite(w)]
     return sorted(out)
