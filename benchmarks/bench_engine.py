@@ -5,7 +5,9 @@ Prints, for one quasi-steady section on the paper's 2,501-speed grid (0-250 m/s,
 * the paper's procedure: a Python loop assembling A(U) and calling ``numpy.linalg.eig`` per speed;
 * one batched ``numpy.linalg.eigvals`` call on the same 2,501 matrices (the floor);
 * wingflutter's tracked sweep (batched ``eigvals`` + continuation in U, every root a branch);
-* wingflutter's exact Routh-Hurwitz boundary and the refined full analysis;
+* wingflutter's exact Routh-Hurwitz boundary of the one design, and per design inside a batch of
+  copies of it (the same kernel, :mod:`wingflutter.numerics.hurwitz`, on arrays);
+* the refined full analysis;
 
 and the ratios the issue sets targets for: tracked sweep / batched eigvals (target <= 2) and
 paper procedure / exact boundary (target >= 1,000).
@@ -21,10 +23,13 @@ import numpy as np
 
 from wingflutter import Flow, QuasiSteady, TypicalSection, analyze
 from wingflutter.numerics.boundary import first_flutter_speed_2dof
+from wingflutter.numerics.hurwitz import first_flutter, normalised
 from wingflutter.core.sweep import SpeedGrid
 from wingflutter.numerics.eigen_sweep import eigen_sweep
 
 from _timing import best_of, paper_procedure
+
+BATCH = 16384
 
 
 def main() -> None:
@@ -44,6 +49,9 @@ def main() -> None:
     t_eigvals = best_of(lambda: np.linalg.eigvals(stack), r)
     t_sweep = best_of(lambda: eigen_sweep(system, speeds), r)
     t_exact = best_of(lambda: [first_flutter_speed_2dof(system.second_order) for _ in range(100)], r) / 100
+    form = system.second_order
+    copies = [np.repeat(x[None], BATCH, axis=0) for x in (form.mass, form.damping, form.stiffness, form.aero_stiffness)]
+    t_batch = best_of(lambda: first_flutter(normalised(*copies), 0.0, np.inf), r) / BATCH
     t_full = best_of(lambda: analyze(section, aero=aero, flow=Flow()), max(1, r // 2))
     print(f"speeds: {speeds.size}, states: {system.n_states}")
     rows = [
@@ -55,6 +63,8 @@ def main() -> None:
     ]
     for name, t in rows:
         print(f"{name:<52s} {t * 1e3:10.3f} ms")
+        if name == "wingflutter exact boundary":
+            print(f"{f'  per design in a batch of {BATCH:,} copies':<52s} {t_batch * 1e6:10.3f} us")
     print(f"ratio tracked sweep / batched eigvals : {t_sweep / t_eigvals:8.2f}   (target <= 2)")
     print(f"ratio paper procedure / exact boundary: {t_paper / t_exact:8.0f}   (target >= 1000)")
     print(f"ratio paper procedure / full analysis : {t_paper / t_full:8.1f}")

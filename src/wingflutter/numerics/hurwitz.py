@@ -91,6 +91,11 @@ def _floats(x):
     return x if isinstance(x, np.float64) else np.asarray(x, dtype=float)
 
 
+def _finite(x):
+    """``np.isfinite`` of float x by an operator (NaN and +-inf fail ``|x| < inf``), scalar-cheap."""
+    return abs(x) < math.inf
+
+
 def cancelled(plus, minus):
     """sum(plus) - sum(minus) (numpy arrays or scalars), exactly 0 where it is only the round-off of a cancellation.
 
@@ -235,7 +240,7 @@ def quadratic_roots(p0, p1, p2):
         first = _where(quadratic, t / p2, -p0 / p1)
         second = _where(quadratic & (disc > 0.0), p0 / t, _NAN)
         slopes = (_where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed))
-    return tuple(_where(np.isfinite(x), x, _NAN) for x in (first, second)), slopes
+    return (_where(_finite(first), first, _NAN), _where(_finite(second), second, _NAN)), slopes
 
 
 @dataclass(frozen=True)
@@ -266,15 +271,15 @@ def crossings(q: Quartic, p=None) -> Crossings:
     roots, slopes = quadratic_roots(*(boundary_quadratic(q) if p is None else p))
     even = q.even
     sign = _where(even, _ONE, np.sign(q.a3))
-    out = {"w": [], "omega2": [], "direction": []}
+    ws, omegas, directions = [], [], []
     with np.errstate(divide="ignore", invalid="ignore"):
         for w, slope in zip(roots, slopes):
             omega2 = _where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
-            valid = (w > 0.0) & (omega2 > 0.0) & np.isfinite(omega2)
-            out["w"].append(_where(valid, w, _NAN))
-            out["omega2"].append(_where(valid, omega2, _NAN))
-            out["direction"].append(-slope * sign)
-    return Crossings(**{k: tuple(v) for k, v in out.items()})
+            valid = (w > 0.0) & (omega2 > 0.0) & _finite(omega2)
+            ws.append(_where(valid, w, _NAN))
+            omegas.append(_where(valid, omega2, _NAN))
+            directions.append(-slope * sign)
+    return Crossings(w=tuple(ws), omega2=tuple(omegas), direction=tuple(directions))
 
 
 def unstable_from_zero(q: Quartic, p=None) -> np.ndarray:
@@ -284,7 +289,8 @@ def unstable_from_zero(q: Quartic, p=None) -> np.ndarray:
     """
     p0, p1, p2 = boundary_quadratic(q) if p is None else p
     leading = _where(p0 != 0.0, p0, _where(p1 != 0.0, p1, p2))
-    return ~q.even & ((q.a3 <= 0.0) | (q.c1 <= 0.0) | (leading < 0.0))
+    # np.logical_not rather than ~: the same on bools, a fraction of the cost on a numpy bool scalar.
+    return np.logical_not(q.even) & ((q.a3 <= 0.0) | (q.c1 <= 0.0) | (leading < 0.0))
 
 
 def unstable_at(q: Quartic, speed) -> np.ndarray:
@@ -430,7 +436,7 @@ def first_flutter(form: Normalised, speed_min, speed_max, p=None):
         w = [_where((d > 0.0) & (x >= lo) & (x <= hi), x, _NAN) for x, d in zip(found.w, found.direction)]
         first = np.fmin(w[0], w[1])
         w, omega2 = first, _where(w[0] == first, found.omega2[0], found.omega2[1])
-        speed, omega = np.sqrt(w), np.sqrt(_where(np.isnan(w), _NAN, omega2))
+        speed, omega = np.sqrt(w), np.sqrt(_where(w != w, _NAN, omega2))
     from_zero = unstable_from_zero(q, p) & (_floats(speed_min) == 0.0)
     if np.count_nonzero(from_zero):
         speed, omega = _where(from_zero, _ZERO, speed), _where(from_zero, growing_mode_at_rest(q), omega)
@@ -447,7 +453,7 @@ def _checked(form: SecondOrderForm):
     """The :func:`normalised` form and its :func:`boundary_quadratic`, which must be finite."""
     scaled = normalised(*_form_matrices(form))
     p = boundary_quadratic(scaled.quartic)
-    if not all(np.isfinite(x) for x in p):
+    if not all(_finite(x) for x in p):
         raise InputError("the flutter boundary polynomial overflows: the section's numbers are out of floating-point range")
     return scaled, p
 
@@ -462,7 +468,7 @@ def first_flutter_speed_2dof(form: SecondOrderForm, speed_min: float = 0.0, spee
     """
     scaled, p = _checked(form)
     speed, omega, _ = first_flutter(scaled, speed_min / scaled.speed_unit, speed_max / scaled.speed_unit, p)
-    if np.isnan(speed):
+    if speed != speed:
         return None
     return float(speed * scaled.speed_unit), float(omega * scaled.frequency_unit)
 
