@@ -2,7 +2,9 @@
 
 One kernel serves the per-design analysis (:func:`first_flutter_speed_2dof`) and the batch solver
 (:mod:`wingflutter.campaign.batch`); every function broadcasts over leading axes of designs, so
-one design is an array of shape ``()``.
+one design is an array of shape ``()``. One design's values are kept numpy scalars (operators,
+attributes and :func:`_where` rather than numpy functions that return 0-d arrays), whose arithmetic
+costs a fraction of 0-d array arithmetic; arrays of designs run the same lines.
 
 **The quartic.** :math:`\\det(M s^2 + U C s + K + U^2 K_a) = a_4 s^4 + U a_3 s^3 + (b_0 + b_2 W)s^2
 + U(c_1 + c_3 W)s + d_0 + d_2 W + d_4 W^2` with :math:`W = U^2` [m^2/s^2] (:class:`Quartic`):
