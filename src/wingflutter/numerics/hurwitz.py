@@ -349,8 +349,8 @@ def _power_of_two(x, root: int = 1):
 
 def _largest(entries):
     """max |Re x_ij| over a matrix's four entries."""
-    x11, x12, x21, x22 = (abs(x.real) for x in entries)
-    return np.maximum(np.maximum(x11, x12), np.maximum(x21, x22))
+    x11, x12, x21, x22 = entries
+    return np.maximum(np.maximum(abs(x11.real), abs(x12.real)), np.maximum(abs(x21.real), abs(x22.real)))
 
 
 def _scaled(entries, factors):
@@ -367,7 +367,8 @@ def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
     stiffness entry is O(1), and speed so that the damping and aerodynamic stiffness entries are
     at most O(1); all factors are powers of two, so the scaled roots are the exact roots.
     """
-    m, c, k, q = (_entries(np.asarray(x)) for x in (mass, damping, stiffness, aero_stiffness))
+    m, c, k, q = _entries(np.asarray(mass)), _entries(np.asarray(damping)), _entries(np.asarray(stiffness)), _entries(
+        np.asarray(aero_stiffness))
     d1, d2 = 1.0 / _power_of_two(m[0].real, 2), 1.0 / _power_of_two(m[3].real, 2)
     d12 = d1 * d2
     coordinates = (d1 * d1, d12, d12, d2 * d2)
