@@ -83,9 +83,16 @@ def _where(condition, a, b):
     (tens of nanoseconds), while ``np.where`` converts them to arrays and back (microseconds, and
     the kernel makes dozens of choices). Both evaluate both alternatives and pick the same value.
     """
-    if isinstance(condition, np.generic) and isinstance(a, np.generic) and isinstance(b, np.generic):
+    if type(condition) is np.bool_ and isinstance(a, np.generic) and isinstance(b, np.generic):
         return a if condition else b
     return np.where(condition, a, b)
+
+
+def _maximum(a, b):
+    """``np.maximum(a, b)`` (NaN propagates), a plain comparison where both are numpy scalars (see :func:`_where`)."""
+    if isinstance(a, np.generic) and isinstance(b, np.generic):
+        return a if (a >= b or a != a) else b
+    return np.maximum(a, b)
 
 
 def _floats(x):
@@ -232,7 +239,7 @@ def quadratic_roots(p0, p1, p2):
     """
     p0, p1, p2 = _floats(p0), _floats(p1), _floats(p2)
     # A power-of-two scale (exact) keeps p1 * p1 finite for extreme but finite coefficients.
-    scale = 1.0 / _power_of_two(np.maximum(np.maximum(abs(p0), abs(p1)), abs(p2)))
+    scale = 1.0 / _power_of_two(_maximum(_maximum(abs(p0), abs(p1)), abs(p2)))
     p0, p1, p2 = p0 * scale, p1 * scale, p2 * scale
     with np.errstate(divide="ignore", invalid="ignore"):
         disc = cancelled((p1 * p1,), (4.0 * p2 * p0,))
@@ -350,7 +357,7 @@ def _power_of_two(x, root: int = 1):
 def _largest(entries):
     """max |Re x_ij| over a matrix's four entries."""
     x11, x12, x21, x22 = entries
-    return np.maximum(np.maximum(abs(x11.real), abs(x12.real)), np.maximum(abs(x21.real), abs(x22.real)))
+    return _maximum(_maximum(abs(x11.real), abs(x12.real)), _maximum(abs(x21.real), abs(x22.real)))
 
 
 def _scaled(entries, factors):
@@ -380,7 +387,7 @@ def normalised(mass, damping, stiffness, aero_stiffness) -> Normalised:
     c = _scaled(c, [f * inverse for f in coordinates])
     q = _scaled(q, [f * (inverse * inverse) for f in coordinates])
     # Speed in units of 1/speed: u = U speed makes u c_n = U C/omega and u^2 q_n = U^2 K_a/omega^2.
-    speed = np.maximum(_power_of_two(_largest(c)), _power_of_two(_largest(q), 2))
+    speed = _maximum(_power_of_two(_largest(c)), _power_of_two(_largest(q), 2))
     slow = 1.0 / speed
     c, q = _scaled(c, (slow,) * 4), _scaled(q, (slow * slow,) * 4)
     return Normalised(entries=(m, c, k, q), frequency_unit=omega, speed_unit=slow, quartic=_quartic(m, c, k, q))
