@@ -32,7 +32,7 @@ def plot_vg(result, *, ax=None, damping: str = "both", title: str | None = None)
     """
     panels = ["sigma", "g"] if damping == "both" else [damping]
     if ax is None:
-        fig, axes = plt.subplots(1 + len(panels), 1, sharex=True, figsize=(7.0, 2.6 * (1 + len(panels))), constrained_layout=True)
+        fig, axes = plt.subplots(1 + len(panels), 1, sharex=True, figsize=(9.0, 2.6 * (1 + len(panels))), constrained_layout=True)
     else:
         axes = list(ax)
         fig = axes[0].figure
@@ -46,7 +46,8 @@ def plot_vg(result, *, ax=None, damping: str = "both", title: str | None = None)
         _limit_g_axis(axes[1 + panels.index("g")], result.sweep)
     axes[-1].set_xlabel("airspeed U [m/s]")
     _mark_points(result, axes, panels)
-    axes[0].legend(loc="best", fontsize="small")
+    # Outside the axes, to their right: a legend never covers a curve or a marked point.
+    axes[0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize="small")
     axes[0].set_title(title or _default_title(result))
     return fig
 
