@@ -74,6 +74,7 @@ CANCELLATION = 4096 * np.finfo(float).eps
 # The kernel's constants as numpy scalars, so that a value :func:`_where` picks for one design keeps
 # numpy's floating-point semantics (a division by zero gives inf, not an exception).
 _ZERO, _ONE, _NAN = np.float64(0.0), np.float64(1.0), np.float64(np.nan)
+_SMALLEST_NORMAL = float(np.finfo(float).smallest_normal)
 
 
 def _where(condition, a, b):
@@ -349,6 +350,10 @@ def _power_of_two(x, root: int = 1):
     Read from the exponent bits of the IEEE 754 double (an order of magnitude faster than
     ``frexp``/``ldexp``); exact to build and to apply.
     """
+    if type(x) is np.float64 and _SMALLEST_NORMAL <= x < math.inf:
+        # One design: the same exponent by frexp (x = m 2^e, 1/2 <= m < 1, exact), which costs a
+        # tenth of numpy's per-call price for the bit views on a scalar.
+        return np.float64(math.ldexp(1.0, (math.frexp(x)[1] - 1) >> (root - 1)))
     biased = _floats(x).view(np.int64) >> 52
     exponent = (biased - 1023) >> (root - 1)
     return _where(biased > 0, ((exponent + 1023) << 52).view(np.float64), _ONE)
