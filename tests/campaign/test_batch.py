@@ -1,6 +1,6 @@
 """Vectorised exact boundaries (wingflutter.campaign.batch) against per-design ``analyze``.
 
-The p-method refines every crossing to 1e-10 relative (flutter/detection.py, REFINE_RTOL) and the
+The p-method refines every crossing to 2**-40 relative (core/tolerances.py, Tolerances.speed) and the
 divergence speed is exact, so the batch results must agree to 1e-9 relative, design by design.
 """
 

@@ -1,7 +1,7 @@
 """Planform-parameterised sweeps (``[planform_section]``): conversion, exactness, invalid designs, maps.
 
-The batch boundary of a design equals the p-method's to 1e-9 relative (REFINE_RTOL = 1e-10 in
-flutter/detection.py, see test_batch.py); the array conversion of a wing into a section performs
+The batch boundary of a design equals the p-method's to 1e-9 relative (both are the closed-form
+Routh-Hurwitz kernel, see test_batch.py); the array conversion of a wing into a section performs
 the scalar conversion's operations in the same order, so the two agree to round-off (1e-12).
 """
 

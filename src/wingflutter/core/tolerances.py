@@ -45,8 +45,9 @@ class Tolerances:
         making a zero of multiplicity four), which round-off splits by :math:`\\epsilon^{1/4}`
         (1.2e-4), not :math:`\\sqrt{\\epsilon}`; a factor 8 above that.
     speed : float
-        Relative speed tolerance of the root finder of :func:`~wingflutter.numerics.boundary.refine_crossing`
-        [-]: ``unstable**2``. The crossing is found as the speed where :math:`\\sigma` reaches the
+        Relative tolerance of the one root finder of every crossing refinement,
+        :func:`~wingflutter.numerics.boundary.bracketed_root` (the p-method's
+        :func:`~wingflutter.numerics.boundary.refine_crossing`, the p-k and k methods) [-]: ``unstable**2``. The crossing is found as the speed where :math:`\\sigma` reaches the
         ``unstable`` threshold and then one Newton step to :math:`\\sigma = 0`, whose error is of
         order ``unstable**2`` (curvature of a simple crossing, or the :math:`\\sqrt{U - U_c}` split
         of a defective one); the root finder need not be finer than that.

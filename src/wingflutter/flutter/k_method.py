@@ -36,17 +36,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
+from wingflutter.core.tolerances import Tolerances
 from wingflutter.core.validate import InputError, positive_int
 from wingflutter.flutter.detection import Crossing
 from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.flutter.pk import coalescence_on, divergence_from_static, in_vacuo
 from wingflutter.core.sweep import Sweep
+from wingflutter.numerics.boundary import bracketed_root
 from wingflutter.numerics.continuation import continue_branches, eigenvalue_slopes
 
-REFINE_RTOL = 1e-12
 # Relative step of the central difference for dQ/dk: eps^(1/3) balances its truncation error
 # O(step^2) against its round-off O(eps/step), both about eps^(2/3).
 DIFF_STEP = float(np.finfo(float).eps ** (1.0 / 3.0))
@@ -97,9 +97,12 @@ class KMethod:
     ----------
     points : int
         Number of reduced frequencies of the logarithmic k grid (default 600).
+    tolerances : Tolerances
+        The engine's tolerances: the refinement of crossings.
     """
 
     points: int = 600
+    tolerances: Tolerances = field(default_factory=Tolerances)
     name = "k"
 
     def __post_init__(self) -> None:
@@ -150,7 +153,7 @@ class KMethod:
         z, vec = z[:, start], vec[:, :, start]
         omega, g, u = _vg(z, ks, fd.reference_length)
         speeds = flow.grid.speeds()
-        crossings = _crossings(fd, ks, z, vec, g, u, names, speeds)
+        crossings = _crossings(fd, ks, z, vec, g, u, names, speeds, self.tolerances)
         flutter = [c for c in crossings if c.direction > 0]
         first = flutter[0] if flutter else None
         sweep = _on_grid(speeds, u, omega, g, vec, names, fd, ks)
@@ -177,13 +180,13 @@ def _vg(z, k, b):
     return omega, g, omega * b / k[:, None]
 
 
-def _crossings(fd, ks, z, vec, g, u, names, speeds) -> list[Crossing]:
+def _crossings(fd, ks, z, vec, g, u, names, speeds, tolerances) -> list[Crossing]:
     out = []
     lo, hi = float(speeds[0]), float(speeds[-1])
     for j in range(g.shape[1]):
         valid = np.isfinite(g[:, j])
         for i in np.flatnonzero(valid[:-1] & valid[1:] & (np.sign(g[1:, j]) != np.sign(g[:-1, j]))):
-            k_root, zr = _refine(fd, ks[i], ks[i + 1], z[i, j], z[i + 1, j], vec[i, :, j])
+            k_root, zr = _refine(fd, ks[i], ks[i + 1], z[i, j], z[i + 1, j], vec[i, :, j], tolerances)
             omega = 1.0 / np.sqrt(zr.real)
             speed = omega * fd.reference_length / k_root
             if lo <= speed <= hi:
@@ -193,7 +196,7 @@ def _crossings(fd, ks, z, vec, g, u, names, speeds) -> list[Crossing]:
     return out
 
 
-def _refine(fd, k0, k1, z0, z1, v0):
+def _refine(fd, k0, k1, z0, z1, v0, tolerances):
     """Root in k of g(k) of the branch through (k0, z0) and (k1, z1)."""
 
     def branch(k):
@@ -208,7 +211,7 @@ def _refine(fd, k0, k1, z0, z1, v0):
         zk = branch(k)
         return zk.imag / zk.real
 
-    root = brentq(g, k1, k0, xtol=REFINE_RTOL * k0, rtol=4 * np.finfo(float).eps)
+    root = bracketed_root(g, k1, k0, tolerances)
     return float(root), branch(root)
 
 

@@ -36,18 +36,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
-from scipy.optimize import brentq
 
 from wingflutter.core.validate import InputError, positive, positive_int
-from wingflutter.core.tolerances import is_unstable
+from wingflutter.core.tolerances import Tolerances, is_unstable
 from wingflutter.flutter.detection import Crossing, closest_approach
 from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.state_space import first_order_matrix
 from wingflutter.core.sweep import Sweep
+from wingflutter.numerics.boundary import bracketed_root
 from wingflutter.numerics.tracking import EIGENVALUE_WEIGHT, correlation_vectors
 
-REFINE_RTOL = 1e-10
 # Reduced frequencies are kept above this floor so that Q_I / k stays finite as a mode's
 # frequency tends to zero; such a mode is flagged as not converged instead.
 K_FLOOR = 1e-8
@@ -232,10 +231,6 @@ def _duplicates(lam: np.ndarray, y: np.ndarray, ref_y: np.ndarray) -> np.ndarray
     return out
 
 
-def _unstable(lam: np.ndarray) -> np.ndarray:
-    return is_unstable(lam)
-
-
 @dataclass(frozen=True, kw_only=True)
 class PK:
     """The p-k method on a frequency-domain aerodynamic model.
@@ -246,10 +241,13 @@ class PK:
         Relative convergence tolerance on the reduced frequency, ``|dk| <= tolerance * k`` [-].
     max_iterations : int
         Iteration limit per mode and speed; reaching it is reported as non-convergence.
+    tolerances : Tolerances
+        The engine's tolerances: the instability test and the refinement of crossings.
     """
 
     tolerance: float = 1e-9
     max_iterations: int = 50
+    tolerances: Tolerances = field(default_factory=Tolerances)
     name = "pk"
 
     def __post_init__(self) -> None:
@@ -322,16 +320,16 @@ class PK:
         """
         sweep = self.sweep(fd, flow.grid.speeds())
         solver = _Solver(fd, self.tolerance, self.max_iterations)
-        crossings, refine_failed = _crossings(solver, sweep)
+        crossings, refine_failed = _crossings(solver, sweep, self.tolerances)
         lam = sweep.eigenvalues
-        from_zero = bool(sweep.speeds[0] == 0.0 and sweep.speeds.size > 1 and np.any(_unstable(lam[1])))
+        from_zero = bool(sweep.speeds[0] == 0.0 and sweep.speeds.size > 1 and np.any(is_unstable(lam[1], self.tolerances)))
         flutter = [c for c in crossings if c.direction > 0]
         first = flutter[0] if flutter else None
         notes = []
         speed = frequency = mode_name = None
         if from_zero:
             speed = float(sweep.speeds[0])
-            j = int(np.flatnonzero(_unstable(lam[1]))[0])
+            j = int(np.flatnonzero(is_unstable(lam[1], self.tolerances))[0])
             frequency, mode_name = float(lam[1, j].imag), sweep.mode_names[j]
             notes.append("unstable from U -> 0+: a mode has positive damping at the lowest speeds of the sweep")
         elif first is not None:
@@ -362,10 +360,10 @@ class PK:
         )
 
 
-def _crossings(solver: _Solver, sweep: PKSweep) -> tuple[list[Crossing], bool]:
+def _crossings(solver: _Solver, sweep: PKSweep, tolerances: Tolerances) -> tuple[list[Crossing], bool]:
     """Refined damping sign changes of every mode; also whether any refinement failed to converge."""
     lam = sweep.eigenvalues
-    unstable = _unstable(lam)
+    unstable = is_unstable(lam, tolerances)
     out: list[Crossing] = []
     failed = False
     n = lam.shape[1]
@@ -374,7 +372,7 @@ def _crossings(solver: _Solver, sweep: PKSweep) -> tuple[list[Crossing], bool]:
         for i in np.flatnonzero(unstable[1:, j] != unstable[:-1, j]):
             if not (sweep.converged[i, j] and sweep.converged[i + 1, j]) or sweep.speeds[i] <= 0.0:
                 continue
-            speed, value, ok = _refine(solver, sweep, ref_y, i, j)
+            speed, value, ok = _refine(solver, sweep, ref_y, i, j, tolerances)
             failed |= not ok
             direction = 1 if unstable[i + 1, j] else -1
             out.append(Crossing(speed, abs(value.imag), j, sweep.mode_names[j], direction, "flutter"))
@@ -388,7 +386,7 @@ def _state_shapes(sweep: PKSweep) -> np.ndarray:
     return np.concatenate([sweep.shapes, lam * sweep.shapes], axis=1)
 
 
-def _refine(solver: _Solver, sweep: PKSweep, ref_y: np.ndarray, i: int, j: int):
+def _refine(solver: _Solver, sweep: PKSweep, ref_y: np.ndarray, i: int, j: int, tolerances: Tolerances):
     u0, u1 = float(sweep.speeds[i]), float(sweep.speeds[i + 1])
     l0, l1 = sweep.eigenvalues[i, j], sweep.eigenvalues[i + 1, j]
     y0 = ref_y[i, :, j][None]
@@ -410,5 +408,5 @@ def _refine(solver: _Solver, sweep: PKSweep, ref_y: np.ndarray, i: int, j: int):
 
     if np.sign(l0.real) == np.sign(l1.real):
         return u1, l1, True
-    u = brentq(sigma, u0, u1, xtol=REFINE_RTOL * u1, rtol=4 * np.finfo(float).eps)
+    u = bracketed_root(sigma, u0, u1, tolerances)
     return float(u), root(u), state["ok"]

@@ -153,6 +153,17 @@ def kronecker_flutter_speeds(system: PolynomialSystem, *, reduced: bool = True,
     return out
 
 
+def bracketed_root(f, lo: float, hi: float, tolerances: Tolerances = DEFAULT_TOLERANCES, args=()) -> float:
+    """The root of ``f`` between ``lo`` and ``hi``, where it changes sign (Brent's method).
+
+    The one root finder of every crossing refinement (the p-method's :func:`refine_crossing`, the
+    p-k and k methods): to ``tolerances.speed`` relative to the bracket's magnitude, whatever the
+    variable (a speed U [m/s] or a reduced frequency k [-]), and to a few ulps.
+    """
+    scale = max(abs(lo), abs(hi), TINY)
+    return float(brentq(f, lo, hi, args=args, xtol=tolerances.speed * scale, rtol=4 * EPS))
+
+
 def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, tolerances: Tolerances = DEFAULT_TOLERANCES
                     ) -> tuple[float, complex]:
     """The speed U [m/s] near the step from ``u0`` to ``u1`` at which one branch of A(U) crosses sigma = 0.
@@ -187,14 +198,13 @@ def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, toler
         lam = np.linalg.eigvals(system.matrix(u))
         return lam[np.argmin(np.abs(lam - guess(u)))].real - level * float(eigenvalue_scale(lam)[0])
 
-    xtol = tolerances.speed * max(abs(u0), abs(u1), TINY)
     lo, hi = min(u0, u1), max(u0, u1)
     estimate = None
     for level in (tolerances.unstable, tolerances.probe_growth):
         e_lo, e_hi = excess(lo, level), excess(hi, level)
         if e_lo == 0.0 or e_hi == 0.0 or np.sign(e_lo) == np.sign(e_hi):
             continue
-        root = brentq(excess, lo, hi, args=(level,), xtol=xtol, rtol=4 * EPS)
+        root = bracketed_root(excess, lo, hi, tolerances, args=(level,))
         # The estimate may leave the step: a slow branch can cross zero steps before it passes
         # the instability threshold.
         estimate = _newton_to_neutral(system, root, guess, 0.0, 2.0 * hi)
