@@ -73,7 +73,7 @@ CANCELLATION = 4096 * np.finfo(float).eps
 
 # The kernel's constants as numpy scalars, so that a value :func:`_where` picks for one design keeps
 # numpy's floating-point semantics (a division by zero gives inf, not an exception).
-_ZERO, _ONE, _NAN = np.float64(0.0), np.float64(1.0), np.float64(np.nan)
+_ZERO, _ONE, _MINUS_ONE, _NAN = np.float64(0.0), np.float64(1.0), np.float64(-1.0), np.float64(np.nan)
 _SMALLEST_NORMAL = float(np.finfo(float).smallest_normal)
 
 
@@ -96,6 +96,38 @@ def _maximum(a, b):
     return np.maximum(a, b)
 
 
+def _sign(x):
+    """``np.sign(x)`` (0 for +-0, NaN for NaN); by comparisons for a numpy float64 scalar (see :func:`_where`)."""
+    if type(x) is np.float64:
+        return _ONE if x > 0.0 else _MINUS_ONE if x < 0.0 else _ZERO if x == 0.0 else _NAN
+    return np.sign(x)
+
+
+def _copysign(x, y):
+    """``np.copysign(x, y)``; by :func:`math.copysign` (the same bit operation) for numpy float64 scalars."""
+    if type(x) is np.float64 and type(y) is np.float64:
+        return np.float64(math.copysign(x, y))
+    return np.copysign(x, y)
+
+
+def _sqrt(x):
+    """``np.sqrt(x)`` of real x (NaN below 0, -0.0 at -0.0); by the correctly rounded :func:`math.sqrt` for a scalar.
+
+    The scalar path raises no floating-point flag for x < 0; it is only called where numpy's
+    invalid flag is ignored, so both give NaN silently.
+    """
+    if type(x) is np.float64:
+        return np.float64(math.sqrt(x)) if x >= 0.0 else _NAN
+    return np.sqrt(x)
+
+
+def _fmin(a, b):
+    """``np.fmin(a, b)`` (NaN ignored, the first of equal values); by comparison for numpy scalars."""
+    if type(a) is np.float64 and type(b) is np.float64:
+        return a if (a <= b or b != b) else b
+    return np.fmin(a, b)
+
+
 def _floats(x):
     """x as float64: a numpy float64 scalar stays a scalar (``np.asarray`` would make it 0-d)."""
     return x if isinstance(x, np.float64) else np.asarray(x, dtype=float)
@@ -113,17 +145,23 @@ def cancelled(plus, minus):
     part is the derivative, which a cancellation of the value does not make zero. Operators and
     attributes rather than numpy functions, so that one design (numpy scalars) stays scalar.
     """
-    total, size = plus[0], abs(plus[0].real)
+    # |t| is |Re t| for real terms, the common case; complex terms are re-measured below.
+    total, size = plus[0], abs(plus[0])
     for t in plus[1:]:
         total = total + t
-        size = size + abs(t.real)
+        size = size + abs(t)
     for t in minus:
         total = total - t
-        size = size + abs(t.real)
-    noise = abs(total.real) <= CANCELLATION * size
+        size = size + abs(t)
+    if type(total) is np.float64:
+        # One real design (a complex term would have made the sum complex).
+        return _ZERO if abs(total) <= CANCELLATION * size else total
     if total.dtype.kind == "c":
-        return total - noise * total.real
-    return _where(noise, _ZERO, total)
+        size = _ZERO
+        for t in plus + minus:
+            size = size + abs(t.real)
+        return total - (abs(total.real) <= CANCELLATION * size) * total.real
+    return np.where(abs(total) <= CANCELLATION * size, _ZERO, total)
 
 
 def _entries(x):
@@ -132,25 +170,10 @@ def _entries(x):
     ``[()]`` turns the 0-d views an Ellipsis index gives for one matrix into scalars (and is a
     plain view for arrays of designs): scalar arithmetic costs a fraction of 0-d array arithmetic.
     """
+    if x.ndim == 2:
+        # One matrix: integer indices give the same scalars at a fraction of the cost.
+        return x[0, 0], x[0, 1], x[1, 0], x[1, 1]
     return x[..., 0, 0][()], x[..., 0, 1][()], x[..., 1, 0][()], x[..., 1, 1][()]
-
-
-def _det(x):
-    """|X| of entries (x11, x12, x21, x22), as the (plus, minus) terms of :func:`cancelled`."""
-    x11, x12, x21, x22 = x
-    return (x11 * x22,), (x12 * x21,)
-
-
-def _mixed(x, y):
-    """D(X, Y) of the module docstring, as (plus, minus) terms."""
-    x11, x12, x21, x22 = x
-    y11, y12, y21, y22 = y
-    return (x11 * y22, x22 * y11), (x12 * y21, x21 * y12)
-
-
-def _sum(*parts):
-    """(plus, minus) of several (plus, minus) pairs."""
-    return tuple(t for p, _ in parts for t in p), tuple(t for _, m in parts for t in m)
 
 
 @dataclass(frozen=True)
@@ -194,11 +217,26 @@ def quartic(mass, damping, stiffness, aero_stiffness) -> Quartic:
 
 
 def _quartic(m, c, k, q) -> Quartic:
-    """:func:`quartic` of the four entries of each matrix."""
+    """:func:`quartic` of the four entries (11, 12, 21, 22) of each matrix.
+
+    Each coefficient is the :func:`cancelled` (plus, minus) terms of a determinant
+    |X| = x11 x22 - x12 x21 or a mixed determinant D(X, Y) (module docstring), written out: one
+    design pays for every Python-level operation.
+    """
+    m11, m12, m21, m22 = m
+    c11, c12, c21, c22 = c
+    k11, k12, k21, k22 = k
+    q11, q12, q21, q22 = q
     return Quartic(
-        a4=cancelled(*_det(m)), a3=cancelled(*_mixed(m, c)), b0=cancelled(*_mixed(m, k)),
-        b2=cancelled(*_sum(_mixed(m, q), _det(c))), c1=cancelled(*_mixed(c, k)), c3=cancelled(*_mixed(c, q)),
-        d0=cancelled(*_det(k)), d2=cancelled(*_mixed(k, q)), d4=cancelled(*_det(q)),
+        a4=cancelled((m11 * m22,), (m12 * m21,)),
+        a3=cancelled((m11 * c22, m22 * c11), (m12 * c21, m21 * c12)),
+        b0=cancelled((m11 * k22, m22 * k11), (m12 * k21, m21 * k12)),
+        b2=cancelled((m11 * q22, m22 * q11, c11 * c22), (m12 * q21, m21 * q12, c12 * c21)),
+        c1=cancelled((c11 * k22, c22 * k11), (c12 * k21, c21 * k12)),
+        c3=cancelled((c11 * q22, c22 * q11), (c12 * q21, c21 * q12)),
+        d0=cancelled((k11 * k22,), (k12 * k21,)),
+        d2=cancelled((k11 * q22, k22 * q11), (k12 * q21, k21 * q12)),
+        d4=cancelled((q11 * q22,), (q12 * q21,)),
     )
 
 
@@ -238,18 +276,23 @@ def quadratic_roots(p0, p1, p2):
         NaN where a root is absent (complex, or no quadratic); a double root appears once, with
         slope 0. The slope signs are exact: :math:`\\pm\\sqrt{p_1^2 - 4p_2p_0}` by construction.
     """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return _quadratic_roots(p0, p1, p2)
+
+
+def _quadratic_roots(p0, p1, p2):
+    """:func:`quadratic_roots`, where numpy's divide and invalid flags are already ignored."""
     p0, p1, p2 = _floats(p0), _floats(p1), _floats(p2)
     # A power-of-two scale (exact) keeps p1 * p1 finite for extreme but finite coefficients.
     scale = 1.0 / _power_of_two(_maximum(_maximum(abs(p0), abs(p1)), abs(p2)))
     p0, p1, p2 = p0 * scale, p1 * scale, p2 * scale
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = cancelled((p1 * p1,), (4.0 * p2 * p0,))
-        signed = np.copysign(np.sqrt(_where(disc >= 0.0, disc, _NAN)), p1)
-        t = -0.5 * (p1 + signed)
-        quadratic = p2 != 0.0
-        first = _where(quadratic, t / p2, -p0 / p1)
-        second = _where(quadratic & (disc > 0.0), p0 / t, _NAN)
-        slopes = (_where(quadratic, -np.sign(signed), np.sign(p1)), np.sign(signed))
+    disc = cancelled((p1 * p1,), (4.0 * p2 * p0,))
+    signed = _copysign(_sqrt(_where(disc >= 0.0, disc, _NAN)), p1)
+    t = -0.5 * (p1 + signed)
+    quadratic = p2 != 0.0
+    first = _where(quadratic, t / p2, -p0 / p1)
+    second = _where(quadratic & (disc > 0.0), p0 / t, _NAN)
+    slopes = (_where(quadratic, -_sign(signed), _sign(p1)), _sign(signed))
     return (_where(_finite(first), first, _NAN), _where(_finite(second), second, _NAN)), slopes
 
 
@@ -278,17 +321,24 @@ def crossings(q: Quartic, p=None) -> Crossings:
 
     ``p`` is its :func:`boundary_quadratic`, if already at hand.
     """
-    roots, slopes = quadratic_roots(*(boundary_quadratic(q) if p is None else p))
-    even = q.even
-    sign = _where(even, _ONE, np.sign(q.a3))
-    ws, omegas, directions = [], [], []
+    p = boundary_quadratic(q) if p is None else p
     with np.errstate(divide="ignore", invalid="ignore"):
-        for w, slope in zip(roots, slopes):
-            omega2 = _where(even, (q.b0 + q.b2 * w) / (2.0 * q.a4), (q.c1 + q.c3 * w) / q.a3)
-            valid = (w > 0.0) & (omega2 > 0.0) & _finite(omega2)
-            ws.append(_where(valid, w, _NAN))
-            omegas.append(_where(valid, omega2, _NAN))
-            directions.append(-slope * sign)
+        return _crossings(q, p)
+
+
+def _crossings(q: Quartic, p) -> Crossings:
+    """:func:`crossings`, where numpy's divide and invalid flags are already ignored."""
+    roots, slopes = _quadratic_roots(*p)
+    even = q.even
+    sign = _where(even, _ONE, _sign(q.a3))
+    b0, b2, c1, c3, twice_a4, a3 = q.b0, q.b2, q.c1, q.c3, 2.0 * q.a4, q.a3
+    ws, omegas, directions = [], [], []
+    for w, slope in zip(roots, slopes):
+        omega2 = _where(even, (b0 + b2 * w) / twice_a4, (c1 + c3 * w) / a3)
+        valid = (w > 0.0) & (omega2 > 0.0) & _finite(omega2)
+        ws.append(_where(valid, w, _NAN))
+        omegas.append(_where(valid, omega2, _NAN))
+        directions.append(-slope * sign)
     return Crossings(w=tuple(ws), omega2=tuple(omegas), direction=tuple(directions))
 
 
@@ -445,13 +495,13 @@ def first_flutter(form: Normalised, speed_min, speed_max, p=None):
     """
     q = form.quartic
     p = boundary_quadratic(q) if p is None else p
-    found = crossings(q, p)
     lo, hi = speed_min * speed_min, speed_max * speed_max
-    with np.errstate(invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        found = _crossings(q, p)
         w = [_where((d > 0.0) & (x >= lo) & (x <= hi), x, _NAN) for x, d in zip(found.w, found.direction)]
-        first = np.fmin(w[0], w[1])
+        first = _fmin(w[0], w[1])
         w, omega2 = first, _where(w[0] == first, found.omega2[0], found.omega2[1])
-        speed, omega = np.sqrt(w), np.sqrt(_where(w != w, _NAN, omega2))
+        speed, omega = _sqrt(w), _sqrt(_where(w != w, _NAN, omega2))
     from_zero = unstable_from_zero(q, p) & (_floats(speed_min) == 0.0)
     if np.count_nonzero(from_zero):
         speed, omega = _where(from_zero, _ZERO, speed), _where(from_zero, growing_mode_at_rest(q), omega)
