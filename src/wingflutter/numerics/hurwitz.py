@@ -128,6 +128,13 @@ def _fmin(a, b):
     return np.fmin(a, b)
 
 
+def _count(x) -> int:
+    """``np.count_nonzero`` of bools; ``int`` of one design's numpy bool (a microsecond cheaper)."""
+    if type(x) is np.bool_:
+        return int(x)
+    return np.count_nonzero(x)
+
+
 def _floats(x):
     """x as float64: a numpy float64 scalar stays a scalar (``np.asarray`` would make it 0-d)."""
     return x if isinstance(x, np.float64) else np.asarray(x, dtype=float)
@@ -249,7 +256,7 @@ def boundary_quadratic(q: Quartic):
     a4, a3, b0, b2, c1, c3, d0, d2, d4 = (q.a4, q.a3, q.b0, q.b2, q.c1, q.c3, q.d0, q.d2, q.d4)
     even = q.even
     # Each form only where some design needs it (a whole batch of one model needs one).
-    n_even = np.count_nonzero(even)
+    n_even = _count(even)
     odd = None if n_even == even.size else _odd_boundary(a4, a3, b0, b2, c1, c3, d0, d2, d4)
     four = 4.0 * a4
     discriminant = None if n_even == 0 else (
@@ -412,11 +419,17 @@ def _power_of_two(x, root: int = 1):
 def _largest(entries):
     """max |Re x_ij| over a matrix's four entries."""
     x11, x12, x21, x22 = entries
+    if type(x11) is np.float64 and type(x12) is np.float64 and type(x21) is np.float64 and type(x22) is np.float64:
+        # One real matrix: Re x is x.
+        return _maximum(_maximum(abs(x11), abs(x12)), _maximum(abs(x21), abs(x22)))
     return _maximum(_maximum(abs(x11.real), abs(x12.real)), _maximum(abs(x21.real), abs(x22.real)))
 
 
 def _scaled(entries, factors):
-    return [x * f for x, f in zip(entries, factors)]
+    """The four entries times their four factors."""
+    x11, x12, x21, x22 = entries
+    f11, f12, f21, f22 = factors
+    return x11 * f11, x12 * f12, x21 * f21, x22 * f22
 
 
 def _matrix(entries):
@@ -503,7 +516,7 @@ def first_flutter(form: Normalised, speed_min, speed_max, p=None):
         w, omega2 = first, _where(w[0] == first, found.omega2[0], found.omega2[1])
         speed, omega = _sqrt(w), _sqrt(_where(w != w, _NAN, omega2))
     from_zero = unstable_from_zero(q, p) & (_floats(speed_min) == 0.0)
-    if np.count_nonzero(from_zero):
+    if _count(from_zero):
         speed, omega = _where(from_zero, _ZERO, speed), _where(from_zero, growing_mode_at_rest(q), omega)
     return speed, omega, from_zero
 
