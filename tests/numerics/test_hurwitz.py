@@ -28,7 +28,9 @@ def _equal(a, b) -> bool:
     return bool(a == b or (a != a and b != b))
 
 
-SIGNED = EDGES + [-v for v in EDGES] + list(np.random.default_rng(2).normal(size=50) * 10.0 ** np.random.default_rng(4).uniform(-300, 300, 50))
+# Edge values of both signs and random ones over the whole exponent range.
+SIGNED = EDGES + [-v for v in EDGES] + list(
+    np.random.default_rng(2).normal(size=50) * 10.0 ** np.random.default_rng(4).uniform(-300.0, 300.0, 50))
 
 
 @pytest.mark.parametrize("root", [1, 2])

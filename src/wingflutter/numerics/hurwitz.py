@@ -3,8 +3,11 @@
 One kernel serves the per-design analysis (:func:`first_flutter_speed_2dof`) and the batch solver
 (:mod:`wingflutter.campaign.batch`); every function broadcasts over leading axes of designs, so
 one design is an array of shape ``()``. One design's values are kept numpy scalars (operators,
-attributes and :func:`_where` rather than numpy functions that return 0-d arrays), whose arithmetic
-costs a fraction of 0-d array arithmetic; arrays of designs run the same lines.
+attributes and the small helpers :func:`_where`, :func:`_sign`, :func:`_sqrt`, :func:`_fmin` ...
+rather than numpy functions that return 0-d arrays), whose arithmetic costs a fraction of 0-d
+array arithmetic; arrays of designs run the same lines. Each helper's scalar path gives numpy's
+value to the bit (``tests/numerics/test_hurwitz.py``), and numpy's floating-point flags are set
+to "ignore" once per call where a division may meet a zero.
 
 **The quartic.** :math:`\\det(M s^2 + U C s + K + U^2 K_a) = a_4 s^4 + U a_3 s^3 + (b_0 + b_2 W)s^2
 + U(c_1 + c_3 W)s + d_0 + d_2 W + d_4 W^2` with :math:`W = U^2` [m^2/s^2] (:class:`Quartic`):
