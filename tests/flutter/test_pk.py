@@ -1,5 +1,8 @@
 """Tests of the p-k method (flutter/pk.py) on the Hodges & Pierce section (benchmarks.md sec. 1)."""
 
+from dataclasses import replace
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -11,13 +14,17 @@ from wingflutter.flutter.classify import Classifier
 from wingflutter.flutter.result import Reference
 from wingflutter.flutter.analysis import Flow
 from wingflutter.flutter.p_method import PMethod
-from wingflutter.flutter.pk import PK, PKSweep
+from wingflutter.flutter.k_method import KMethod
+from wingflutter.flutter.pk import PK, PKSweep, flutter_matrix, flutter_point
+from wingflutter.io.case import load_case
 from wingflutter.core.sweep import SpeedGrid
 
 from hp_case import SEA_LEVEL_DENSITY
 
 RHO = SEA_LEVEL_DENSITY  # that of the shared ``section`` fixture (tests/flutter/conftest.py)
 FLOW = Flow(density=RHO, grid=SpeedGrid(speed_min=0.0, speed_max=130.0, speed_step=0.5))
+FLEXIBLE_WING = Path(__file__).resolve().parents[2] / "examples" / "flexible_wing.toml"
+EPS = np.finfo(float).eps
 
 
 @pytest.fixture(scope="module")
@@ -114,3 +121,47 @@ def test_pk_refuses_a_state_space_only_model(section):
 def test_options_validated(kwargs):
     with pytest.raises(InputError, match=next(iter(kwargs))):
         PK(**kwargs)
+
+
+def _relative_singularity(fd, speed, frequency):
+    """Smallest over largest singular value of the flutter matrix at (U [m/s], omega [rad/s])."""
+    s = np.linalg.svd(flutter_matrix(fd, speed, frequency * fd.reference_length / speed), compute_uv=False)
+    return s[-1] / s[0]
+
+
+def test_theodorsen_pk_equals_the_k_method_and_solves_the_flutter_equation(section):
+    # At g = 0 both methods solve det(-omega^2 M + K - rho U^2 Q(k) / 2) = 0 (independent method;
+    # measured 2e-16 apart); the flutter matrix at the reported point is singular to round-off.
+    pk = PK().analyze(section, Theodorsen(), FLOW, Classifier())
+    k = KMethod().analyze(section, Theodorsen(), FLOW, Classifier())
+    assert pk.flutter_speed == pytest.approx(k.flutter_speed, rel=1e-8)
+    assert pk.flutter_frequency == pytest.approx(k.flutter_frequency, rel=1e-8)
+    fd = Theodorsen().frequency_domain(section, RHO)
+    assert _relative_singularity(fd, pk.flutter_speed, pk.flutter_frequency) < 64 * EPS
+
+
+def test_flutter_point_is_independent_of_the_start(section):
+    fd = Theodorsen().frequency_domain(section, RHO)
+    exact = PK().analyze(section, Theodorsen(), FLOW, Classifier())
+    k_f = exact.flutter_frequency * fd.reference_length / exact.flutter_speed
+    for du, dk in [(0.02, 0.0), (-0.02, 0.05), (0.0, -0.05)]:
+        u, k = flutter_point(fd, exact.flutter_speed * (1 + du), k_f * (1 + dk))
+        assert u == pytest.approx(exact.flutter_speed, rel=1e-12)
+        assert k == pytest.approx(k_f, rel=1e-12)
+
+
+def test_a_mode_failing_below_the_flutter_speed_does_not_void_it():
+    # examples/flexible_wing.toml: the first bending mode's p-k iteration fails from U = 8.4 m/s on,
+    # below the flutter speed, yet the torsion crossing is solved from the flutter equation and
+    # equals the k method's (31.21 m/s, 2.94 Hz). A coarser grid than the example's keeps it fast.
+    case = load_case(FLEXIBLE_WING)
+    flow = replace(case.flow, grid=SpeedGrid(speed_min=1.0, speed_max=60.0, speed_step=0.5))
+    pk = PK().analyze(case.structure, case.aero, flow, case.classifier)
+    k = KMethod().analyze(case.structure, case.aero, flow, case.classifier)
+    bad = ~pk.sweep.converged
+    assert np.any(pk.sweep.speeds[bad.any(axis=1)] < pk.flutter_speed)
+    assert pk.flutter_speed == pytest.approx(k.flutter_speed, rel=1e-6)
+    assert pk.flutter_frequency == pytest.approx(k.flutter_frequency, rel=1e-6)
+    assert pk.flutter_mode == k.flutter_mode
+    note = next(n for n in pk.notes if "did not converge" in n)
+    assert pk.sweep.mode_names[int(np.flatnonzero(bad.any(axis=0))[0])] in note and "stands" in note

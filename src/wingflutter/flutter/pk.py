@@ -23,11 +23,17 @@ picks, among the eigenvalues with :math:`\\omega > 0`, the one whose eigenvector
 with the mode's eigenvector at the previous speed (the criterion of
 :mod:`wingflutter.numerics.tracking`). A mode whose iteration does not converge within
 ``max_iterations`` (or whose residual fails to halve six iterations in a row: no fixed point),
-whose frequency vanishes, or which lands on another mode's root is flagged at that speed; the result then says so in its notes and reports no
-flutter speed unless every point up to the flutter crossing converged.
+whose frequency vanishes, or which lands on another mode's root is flagged at that speed, and the
+notes say which mode failed over which speeds.
 
-The flutter speed is refined between grid speeds by Brent's method on the converged damping
-:math:`\\sigma(U)` of the crossing mode.
+The flutter point is not read off the iteration: at :math:`\\sigma = 0` the p-k equation is the
+harmonic flutter equation :math:`F(U, k)\\hat q = 0`,
+:math:`F = -\\omega^2 M + i\\omega D + K - \\tfrac12\\rho U^2 Q(k)`, :math:`\\omega = kU/b_{ref}`,
+two real equations in the two real unknowns (U, k), solved by Newton (:func:`flutter_point`)
+from the crossing bracket of the sweep, where both ends of the crossing mode converged. Its
+result depends on neither the grid nor any other mode, so a mode that fails elsewhere does not
+void the crossing. Only if Newton fails is the crossing refined by Brent's method on the p-k
+damping :math:`\\sigma(U)`.
 """
 
 from __future__ import annotations
@@ -38,7 +44,7 @@ import numpy as np
 import scipy.linalg
 
 from wingflutter.core.validate import InputError, positive, positive_int
-from wingflutter.core.tolerances import Tolerances, is_unstable
+from wingflutter.core.tolerances import EPS, Tolerances, is_unstable
 from wingflutter.flutter.detection import Crossing, closest_approach
 from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
@@ -54,6 +60,12 @@ K_FLOOR = 1e-8
 STALL_LIMIT = 6
 # U = 0 is replaced by this fraction of the top speed (the limit U -> 0+).
 ZERO_SPEED = 1e-7
+# Relative step of the central difference dQ/dk: its truncation error ~ h^2 and its round-off
+# ~ eps / h balance at h ~ eps^(1/3) (about 6e-6) relative to k, the scale of Q's variation.
+K_STEP = EPS ** (1.0 / 3.0)
+# Newton iterations of the flutter equation; from the p-k bracket it converges quadratically in
+# a handful, so reaching this limit means it is not converging to that crossing.
+NEWTON_LIMIT = 30
 
 
 @dataclass(frozen=True)
@@ -336,19 +348,9 @@ class PK:
             speed, frequency, mode_name = first.speed, first.frequency, first.mode_name
         bad = ~sweep.converged
         if bad.any() or refine_failed:
-            limit = sweep.speeds.size if first is None else int(np.searchsorted(sweep.speeds, first.speed)) + 1
-            trusted = not bad[:limit].any() and not refine_failed and first is not None
-            rows = np.flatnonzero(bad.any(axis=1))
-            where = f"at {rows.size} of {sweep.speeds.size} speeds" + (
-                f" (first at U = {sweep.speeds[rows[0]]:.6g} m/s)" if rows.size else " (during the flutter-point refinement)"
-            )
-            if trusted:
-                notes.append(f"p-k iteration did not converge {where}, all above the flutter speed; those points are flagged in the sweep")
-            else:
-                notes.append(
-                    f"p-k iteration did not converge {where} within {self.max_iterations} iterations "
-                    f"(tolerance {self.tolerance:g}): no flutter speed is reported; raise max_iterations or relax tolerance"
-                )
+            note, withheld = self._convergence_note(sweep, None if from_zero else first, refine_failed)
+            notes.append(note)
+            if withheld:
                 speed = frequency = mode_name = None
         coal = coalescence_on(sweep, None if first is None else first.mode, sweep.converged)
         return interpret(
@@ -359,25 +361,174 @@ class PK:
                    "unconverged_points": int(bad.sum())},
         )
 
+    def _convergence_note(self, sweep: PKSweep, first: Crossing | None, refine_failed: set) -> tuple[str, bool]:
+        """The note on unconverged points (which mode, over which speeds), and whether no speed is reported.
 
-def _crossings(solver: _Solver, sweep: PKSweep, tolerances: Tolerances) -> tuple[list[Crossing], bool]:
-    """Refined damping sign changes of every mode; also whether any refinement failed to converge."""
+        A crossing solved from the flutter equation stands whatever other modes do; the speed is
+        withheld only when no crossing was found among unconverged points, or when the reported
+        crossing could not be refined.
+        """
+        bad = ~sweep.converged
+        rows = np.flatnonzero(bad.any(axis=1))
+        where = f"at {rows.size} of {sweep.speeds.size} speeds" + (
+            f" (first at U = {sweep.speeds[rows[0]]:.6g} m/s)" if rows.size else " (during the flutter-point refinement)"
+        )
+        modes = "; ".join(
+            f"{sweep.mode_names[j]} at {int(bad[:, j].sum())} speeds in U = "
+            f"{sweep.speeds[bad[:, j]].min():.6g}-{sweep.speeds[bad[:, j]].max():.6g} m/s"
+            for j in np.flatnonzero(bad.any(axis=0))
+        )
+        which = f" ({modes})" if modes else ""
+        if first is None or first in refine_failed:
+            return (
+                f"p-k iteration did not converge {where}{which} within {self.max_iterations} iterations "
+                f"(tolerance {self.tolerance:g}): no flutter speed is reported; raise max_iterations or relax tolerance"
+            ), True
+        if rows.size == 0 or sweep.speeds[rows[0]] > first.speed:
+            return f"p-k iteration did not converge {where}{which}, all above the flutter speed; those points are flagged in the sweep", False
+        return (
+            f"p-k iteration did not converge {where}{which}; the flutter point is solved from the flutter "
+            "equation at a crossing where its mode converged, so it stands, but a crossing of an unconverged "
+            "mode at a lower speed would not be seen; those points are flagged in the sweep"
+        ), False
+
+
+def _crossings(solver: _Solver, sweep: PKSweep, tolerances: Tolerances) -> tuple[list[Crossing], set]:
+    """Refined damping sign changes of every mode, and the crossings whose refinement failed.
+
+    Only a sign change between two converged points of the same mode is a crossing; its point is
+    solved from the flutter equation (:func:`flutter_point`), else by Brent on the p-k damping.
+    """
     lam = sweep.eigenvalues
     unstable = is_unstable(lam, tolerances)
     out: list[Crossing] = []
-    failed = False
+    failed: set = set()
     n = lam.shape[1]
     ref_y = correlation_vectors(lam, _state_shapes(sweep), sweep.shapes.shape[1], solver.fd.dof_scale)
     for j in range(n):
         for i in np.flatnonzero(unstable[1:, j] != unstable[:-1, j]):
             if not (sweep.converged[i, j] and sweep.converged[i + 1, j]) or sweep.speeds[i] <= 0.0:
                 continue
-            speed, value, ok = _refine(solver, sweep, ref_y, i, j, tolerances)
-            failed |= not ok
+            point = _harmonic_point(solver.fd, sweep, i, j)
+            if point is not None:
+                speed, frequency, ok = point[0], point[1], True
+            else:
+                speed, value, ok = _refine(solver, sweep, ref_y, i, j, tolerances)
+                frequency = abs(value.imag)
             direction = 1 if unstable[i + 1, j] else -1
-            out.append(Crossing(speed, abs(value.imag), j, sweep.mode_names[j], direction, "flutter"))
+            crossing = Crossing(speed, frequency, j, sweep.mode_names[j], direction, "flutter")
+            if not ok:
+                failed.add(crossing)
+            out.append(crossing)
     out.sort(key=lambda c: (c.speed, c.mode))
     return out, failed
+
+
+def _harmonic_point(fd: FrequencyDomainSystem, sweep: PKSweep, i: int, j: int):
+    """:func:`flutter_point` of mode j between grid speeds i and i + 1, if it lies in that interval.
+
+    Started from the linear interpolation of the bracket to sigma = 0. The flutter equation has a
+    root for every branch of the k method; one outside the grid interval (widened by one grid step,
+    since the sign test has a threshold) or at a reduced frequency outside the bracket's range
+    (widened by half of it) is another branch's, and is refused. Returns ``(U, omega)`` or None.
+    """
+    u0, u1 = float(sweep.speeds[i]), float(sweep.speeds[i + 1])
+    l0, l1 = sweep.eigenvalues[i, j], sweep.eigenvalues[i + 1, j]
+    k0, k1 = float(sweep.reduced_frequency[i, j]), float(sweep.reduced_frequency[i + 1, j])
+    t = float(np.clip(l0.real / (l0.real - l1.real), 0.0, 1.0)) if l0.real != l1.real else 0.5
+    point = flutter_point(fd, u0 + t * (u1 - u0), k0 + t * (k1 - k0))
+    if point is None:
+        return None
+    u, k = point
+    du = u1 - u0
+    k_lo, k_hi = min(k0, k1), max(k0, k1)
+    if not (u0 - du <= u <= u1 + du and 0.5 * k_lo <= k <= 1.5 * k_hi):
+        return None
+    return u, k * u / float(fd.reference_length)
+
+
+def flutter_matrix(fd: FrequencyDomainSystem, speed: float, k: float, q=None) -> np.ndarray:
+    """Harmonic flutter matrix ``F = -omega^2 M + i omega D + K - rho U^2 Q(k) / 2``, omega = k U / b_ref.
+
+    Parameters
+    ----------
+    fd : FrequencyDomainSystem
+    speed : float
+        U [m/s].
+    k : float
+        Reduced frequency [-].
+    q : ndarray (n, n), optional
+        Q(k), if already evaluated.
+
+    Returns
+    -------
+    ndarray (n, n) complex
+        The p-k matrix at ``s = i omega``, which is singular at a flutter point.
+    """
+    omega = k * speed / float(fd.reference_length)
+    q = np.asarray(fd.aero(np.array([k])))[0] if q is None else q
+    return -omega * omega * fd.mass + 1j * omega * fd.damping + fd.stiffness - 0.5 * fd.density * speed * speed * q
+
+
+def _residual_and_jacobian(fd: FrequencyDomainSystem, speed: float, k: float, left, right):
+    """Bordered residual ``r = 1 / (left^H F^-1 right)`` at (U, k) and its derivatives (dr/dU, dr/dk).
+
+    r vanishes exactly where F is singular (for ``left``, ``right`` not orthogonal to its null
+    vectors) and is smooth there, unlike det F, whose size depends on every other mode.
+    ``dr = r^2 left^H F^-1 dF F^-1 right``; dF/dU is analytic, dF/dk needs dQ/dk by a central
+    difference of relative step ``K_STEP``.
+    """
+    b = float(fd.reference_length)
+    h = K_STEP * k
+    q = np.asarray(fd.aero(np.array([k - h, k, k + h])))
+    f = flutter_matrix(fd, speed, k, q[1])
+    omega = k * speed / b
+    inertia = -2.0 * omega * fd.mass + 1j * fd.damping
+    df_du = (k / b) * inertia - fd.density * speed * q[1]
+    df_dk = (speed / b) * inertia - 0.5 * fd.density * speed * speed * (q[2] - q[0]) / (2.0 * h)
+    x = np.linalg.solve(f, right)
+    w = np.linalg.solve(f.conj().T, left)
+    r = 1.0 / np.vdot(left, x)
+    return r, r * r * np.vdot(w, df_du @ x), r * r * np.vdot(w, df_dk @ x)
+
+
+def flutter_point(fd: FrequencyDomainSystem, speed: float, k: float):
+    """The flutter point (U, k) nearest ``(speed, k)``: F(U, k) singular, by Newton in two real unknowns.
+
+    The bordering vectors are the singular vectors of the smallest singular value of F at the
+    start, which approximate the flutter mode's left and right null vectors. Newton stops when
+    both relative steps are below ``8 eps^(1/2)``; the error after that step is of order the
+    square of it, i.e. round-off.
+
+    Parameters
+    ----------
+    fd : FrequencyDomainSystem
+    speed : float
+        Starting U [m/s].
+    k : float
+        Starting reduced frequency [-] (positive).
+
+    Returns
+    -------
+    tuple (U [m/s], k [-]) or None
+        None if Newton does not converge within ``NEWTON_LIMIT`` steps or leaves U, k > 0.
+    """
+    u_svd, _, vh = np.linalg.svd(flutter_matrix(fd, speed, k))
+    left, right = u_svd[:, -1], vh[-1].conj()
+    stop = 8.0 * np.sqrt(EPS)
+    for _ in range(NEWTON_LIMIT):
+        if not (speed > 0.0 and k > 0.0 and np.isfinite(speed) and np.isfinite(k)):
+            return None
+        try:
+            r, r_u, r_k = _residual_and_jacobian(fd, speed, k, left, right)
+            jac = np.array([[r_u.real, r_k.real], [r_u.imag, r_k.imag]])
+            du, dk = np.linalg.solve(jac, [-r.real, -r.imag])
+        except np.linalg.LinAlgError:
+            return None
+        speed, k = speed + du, k + dk
+        if abs(du) <= stop * abs(speed) and abs(dk) <= stop * abs(k):
+            return (float(speed), float(k)) if speed > 0.0 and k > 0.0 else None
+    return None
 
 
 def _state_shapes(sweep: PKSweep) -> np.ndarray:
