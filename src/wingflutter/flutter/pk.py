@@ -21,7 +21,7 @@ Every mode of every speed is solved in one batched :func:`numpy.linalg.eig` call
 Each mode is warm-started from the previous speed (its frequency extrapolated linearly) and
 picks, among the eigenvalues with :math:`\\omega > 0`, the one whose eigenvector correlates best
 with the mode's eigenvector at the previous speed (the criterion of
-:mod:`wingflutter.numerics.tracking`). A mode whose iteration does not converge within
+:mod:`wingflutter.numerics.correlation`). A mode whose iteration does not converge within
 ``max_iterations`` (or whose residual fails to halve six iterations in a row: no fixed point),
 whose frequency vanishes, or which lands on another mode's root is flagged at that speed, and the
 notes say which mode failed over which speeds.
@@ -51,7 +51,7 @@ from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.state_space import first_order_matrix
 from wingflutter.core.sweep import Sweep
 from wingflutter.numerics.boundary import bracketed_root
-from wingflutter.numerics.tracking import EIGENVALUE_WEIGHT, correlation_vectors
+from wingflutter.numerics.correlation import EIGENVALUE_WEIGHT, correlation_vectors
 
 # Reduced frequencies are kept above this floor so that Q_I / k stays finite as a mode's
 # frequency tends to zero; such a mode is flagged as not converged instead.

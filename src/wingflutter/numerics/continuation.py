@@ -117,7 +117,7 @@ def _steps(start, end, solve, shortest: float, parent=None) -> np.ndarray:
     return perm
 
 
-def decide(start, end) -> tuple[np.ndarray, np.ndarray]:
+def decide(start, end) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Pairing of K steps by their predictions and whether it is unambiguous (module docstring).
 
     Parameters
