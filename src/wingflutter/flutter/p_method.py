@@ -20,7 +20,7 @@ import numpy as np
 from wingflutter.core.tolerances import Tolerances, is_real_root, is_unstable
 from wingflutter.flutter.detection import Coalescence, branch_name, closest_approach, find_crossings, on_boundary, unstable_at_start
 from wingflutter.flutter.result import FlutterResult, interpret, reference_of
-from wingflutter.numerics.boundary import (divergence_points, divergence_speeds, exact_boundary, first_flutter_speed_2dof,
+from wingflutter.numerics.boundary import (divergence_points, exact_boundary, first_flutter_speed_2dof,
                                            singular_at_every_speed)
 from wingflutter.numerics.eigen_sweep import eigen_sweep
 
@@ -76,11 +76,12 @@ class PMethod:
         if system.undamped and first is not None and coal is not None:
             # Without damping the frequencies coalesce exactly where the damping departs from zero.
             coal = Coalescence(speed=first.speed, separation=0.0, relative_separation=0.0, modes=coal.modes)
-        divergence = divergence_speeds(system, tol) if "divergence" in kinds else np.empty(0)
+        # det A(U) = 0 is already among the exact points wherever it marks a divergence.
+        divergence = [p.speed for p in points if p.kind == "divergence"] if "divergence" in kinds else []
         onsets = [c for c in sweep_crossings if c.kind == "flutter" and c.direction > 0]
         return interpret(
             sweep=sweep, crossings=crossings, speed=speed, frequency=frequency, mode_name=mode_name, coalescence=coal,
-            divergence_speed=float(divergence[0]) if divergence.size else _divergence_crossing(crossings),
+            divergence_speed=divergence[0] if divergence else _divergence_crossing(crossings),
             unstable_from_zero=from_zero, reference=reference_of(structure), classifier=classifier,
             model={**aero.describe(), **self.describe()}, notes=notes,
             exact_flutter_speed=None if exact is None else exact[0],
