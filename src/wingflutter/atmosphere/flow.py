@@ -96,6 +96,13 @@ class Flow:
         """The same sweep, in its speed kind (the same EAS or Mach numbers), in the standard air at ``altitude`` [m]."""
         return Flow.at(altitude=altitude, speeds=self.given_speeds(), speed_kind=self.speed_kind)
 
+    def with_speed_kind(self, kind: str) -> Flow:
+        """The same air and true airspeeds, given as ``kind`` (:data:`~wingflutter.atmosphere.airspeed.SPEED_KINDS`):
+        :meth:`at_altitude` then keeps that kind's numbers (the same EAS, say, at every altitude)."""
+        flow = replace(self, speed_kind=check_kind(kind))
+        tas_per_unit(flow.speed_kind, flow.density, flow.speed_of_sound)
+        return flow
+
     def given_speeds(self) -> SpeedGrid:
         """The sweep in its :attr:`speed_kind` (m/s, or Mach numbers)."""
         return _scaled(self.grid, 1.0 / tas_per_unit(self.speed_kind, self.density, self.speed_of_sound))

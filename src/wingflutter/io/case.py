@@ -93,14 +93,16 @@ DEFAULT_MODEL = "theodorsen"
 DEFAULT_APPARENT_MASS = True
 AERO_MODELS = ("steady", "quasi-steady", "theodorsen", "jones", "peters")
 AERO_METHODS = tuple(METHODS)
-TABLES = {"section": SECTION_KEYS, "flow": FLOW_KEYS, "aero": AERO_KEYS, "structure": STRUCTURE_KEYS}
+TABLES = {"section": SECTION_KEYS, "flow": FLOW_KEYS, "aero": AERO_KEYS, "structure": STRUCTURE_KEYS, "envelope": {}}
 
 
 @dataclass(frozen=True, kw_only=True)
 class Case:
     """A validated case: structure, flow, aerodynamic model, method, classifier.
 
-    ``raw`` keeps the parsed TOML tables (for hashing and reproducibility).
+    ``envelope`` is the flight envelope of an ``[envelope]`` table
+    (:class:`~wingflutter.atmosphere.envelope.FlightEnvelope`, for ``wingflutter envelope``), or
+    None. ``raw`` keeps the parsed TOML tables (for hashing and reproducibility).
     """
 
     structure: TypicalSection
@@ -108,6 +110,7 @@ class Case:
     aero: object
     method: object
     classifier: Classifier
+    envelope: object = None
     raw: dict = field(default_factory=dict, compare=False)
 
 
@@ -462,7 +465,17 @@ def case_from_dict(data: dict) -> Case:
         structure = section_from_table(data["section"], flow.density)
     structure = with_structure_table(structure, data.get("structure", {}))
     aero, method, classifier = aero_from_table(data.get("aero", {}))
-    return Case(structure=structure, flow=flow, aero=aero, method=method, classifier=classifier, raw=data)
+    return Case(structure=structure, flow=flow, aero=aero, method=method, classifier=classifier,
+                envelope=envelope_of(data), raw=data)
+
+
+def envelope_of(data: dict):
+    """The :class:`~wingflutter.atmosphere.envelope.FlightEnvelope` of a case's ``[envelope]`` table, or None."""
+    if "envelope" not in data:
+        return None
+    from wingflutter.io.envelope_case import envelope_from_table
+
+    return envelope_from_table(data["envelope"])
 
 
 def parse_toml(text: str, source: str = "<case>") -> dict:

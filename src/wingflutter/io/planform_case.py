@@ -38,7 +38,7 @@ from __future__ import annotations
 import math
 
 from wingflutter.core.validate import InputError, numerical_range
-from wingflutter.io.case import (Case, aero_from_table, check_keys, check_tables, flow_from_table, number, suggest,
+from wingflutter.io.case import (envelope_of, Case, aero_from_table, check_keys, check_tables, flow_from_table, number, suggest,
                                  with_structure_table)
 from wingflutter.structure.from_wing import PAPER_RADIUS_OF_GYRATION_SQUARED, section_from_planform
 from wingflutter.structure.stiffness import MAPPINGS, Flexible
@@ -159,7 +159,7 @@ def planform_case_from_dict(data: dict) -> Case:
     """Validate a case with a ``[planform_section]`` table (instead of ``[section]``) and build it."""
     if "section" in data:
         raise InputError(f"give [section] or [{WHERE}], not both")
-    check_tables(data, (WHERE, "flow", "aero", "structure"))
+    check_tables(data, (WHERE, "flow", "aero", "structure", "envelope"))
     flow = flow_from_table(data.get("flow", {}))
     table = data[WHERE]
     given = ", ".join(f"{k} = {v!r}" for k, v in table.items() if not isinstance(v, (dict, list)))
@@ -167,4 +167,5 @@ def planform_case_from_dict(data: dict) -> Case:
         structure = section_from_planform_table(table)
     structure = with_structure_table(structure, data.get("structure", {}))
     aero, method, classifier = aero_from_table(data.get("aero", {}))
-    return Case(structure=structure, flow=flow, aero=aero, method=method, classifier=classifier, raw=data)
+    return Case(structure=structure, flow=flow, aero=aero, method=method, classifier=classifier,
+                envelope=envelope_of(data), raw=data)

@@ -40,7 +40,7 @@ from wingflutter.aero.strip import TIP_LOSS_LAWS, StripJones, StripPeters, Strip
 from wingflutter.flutter.classify import Classifier
 from wingflutter.geometry import planform_from_dict
 from wingflutter.flutter.methods import METHODS
-from wingflutter.io.case import (AERO_KEYS, DEFAULT_APPARENT_MASS, STRUCTURE_KEYS, Case, check_keys, check_tables,
+from wingflutter.io.case import (envelope_of, AERO_KEYS, DEFAULT_APPARENT_MASS, STRUCTURE_KEYS, Case, check_keys, check_tables,
                                  compressibility_options, flow_from_table, key_name, number, structural_damping_from_table,
                                  suggest)
 from wingflutter.structure.damping import check_damping
@@ -97,7 +97,7 @@ WING_STRUCTURE_KEYS = {
 STRIP_MODELS = {"theodorsen": StripTheodorsen, "jones": StripJones, "peters": StripPeters, "quasi-steady": StripQuasiSteady,
                 "steady": StripSteady}
 WING_MODELS = tuple(STRIP_MODELS)
-WING_TABLES = ("wing", "flow", "aero", "structure")
+WING_TABLES = ("wing", "flow", "aero", "structure", "envelope")
 #: The properties that may be a chord law, and the keys of a chord law (``{unit}``: the property's).
 CHORD_LAW_PROPERTIES = ("mass_per_span", "pitch_inertia", "bending_stiffness", "torsional_stiffness")
 CHORD_LAW_KEYS = {
@@ -266,7 +266,8 @@ def wing_case_from_dict(data: dict) -> Case:
     with numerical_range(f"[wing] ({_given(data['wing'])})"):
         wing = wing_from_table(data["wing"], data.get("structure", {}))
     aero, method, classifier = wing_aero_from_table(data.get("aero", {}))
-    return Case(structure=wing, flow=flow, aero=aero, method=method, classifier=classifier, raw=data)
+    return Case(structure=wing, flow=flow, aero=aero, method=method, classifier=classifier,
+                envelope=envelope_of(data), raw=data)
 
 
 __all__ = ["CHORD_LAW_KEYS", "CHORD_LAW_PROPERTIES", "PROPERTY_KEYS", "WING_AERO_KEYS", "WING_KEYS", "WING_STRUCTURE_KEYS",
