@@ -47,6 +47,7 @@ def commands(examples: Path, out: Path) -> list[list[str]]:
             ["wingflutter", "planform-study", "--out", str(out / "planform"), "--aspect-ratio", "6"],
             ["wingflutter", "paper", "--out", str(out / "paper")],
             ["wingflutter", "compare", str(examples / "goland.toml"), "--out", str(out / "compare")],
+            ["wingflutter", "envelope", str(examples / "goland_envelope.toml"), "--out", str(out / "envelope")],
             ["wingflutter", "solve", str(examples / "goland.toml"), "--json"],
             ["wingflutter", "version"], ["wingflutter", "--version"], ["python", "-m", "wingflutter", "--help"]]
     runs += [["wingflutter", "solve", str(case), "--out", str(out / f"solve-{case.stem}")] for case in cases]

@@ -45,13 +45,14 @@ def _table_keys(heading: str) -> set[str]:
 def _keys():
     from wingflutter.io.case import AERO_KEYS, FLOW_KEYS, SECTION_KEYS
     from wingflutter.io.planform_case import PLANFORM_SECTION_KEYS
+    from wingflutter.io.envelope_case import ENVELOPE_KEYS
     from wingflutter.io.wing_case import WING_KEYS
 
     return {"section": SECTION_KEYS, "flow": FLOW_KEYS, "aero": AERO_KEYS, "wing": WING_KEYS,
-            "planform_section": PLANFORM_SECTION_KEYS}
+            "planform_section": PLANFORM_SECTION_KEYS, "envelope": ENVELOPE_KEYS}
 
 
-@pytest.mark.parametrize("table", ["section", "flow", "aero", "wing", "planform_section"])
+@pytest.mark.parametrize("table", ["section", "flow", "aero", "wing", "planform_section", "envelope"])
 def test_every_case_key_is_in_its_readme_table(table):
     assert set(_keys()[table]) <= _table_keys(table)
 

@@ -44,4 +44,4 @@ def test_an_incompressible_model_matches_at_the_second_solution():
     (point,) = flutter_boundary(SECTION, aero=Steady(), method=PMethod(), flow=FLOW, altitudes=[3000.0])
     direct = flutter_at(SECTION, aero=Steady(), method=PMethod(), flow=FLOW, altitude=3000.0)
     # The second solution, at the Mach number of the first, confirms it.
-    assert point.iterations == 2 and point.result.flutter_speed == direct.flutter_speed
+    assert point.iterations == 1 and point.result.flutter_speed == direct.flutter_speed

@@ -64,6 +64,11 @@ class Compressible:
         """C_L_alpha [1/rad] of the circulatory loads at the reference Mach number."""
         return float(self.lift_slope) * lift_slope_factor(self.compressibility, self.mach)
 
+    @property
+    def mach_dependent(self) -> bool:
+        """True if the loads change with the reference Mach number (a compressibility law other than ``"none"``)."""
+        return self.compressibility != "none"
+
     def compressibility_options(self) -> dict:
         """``compressibility`` and ``mach`` for output files; empty for an incompressible model."""
         if self.compressibility == "none":

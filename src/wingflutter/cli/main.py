@@ -18,6 +18,7 @@ import matplotlib
 
 from wingflutter import __version__
 from wingflutter.cli.compare_cmd import compare_command
+from wingflutter.cli.envelope_cmd import envelope_command
 from wingflutter.cli.paper_cmd import paper_command
 from wingflutter.cli.planform_cmd import planform_command
 from wingflutter.cli.solve_cmd import demo_command, solve_command
@@ -75,6 +76,7 @@ cli.add_command(demo_command)
 cli.add_command(sweep_command)
 cli.add_command(paper_command)
 cli.add_command(compare_command)
+cli.add_command(envelope_command)
 cli.add_command(planform_command)
 cli.add_command(version_command)
 

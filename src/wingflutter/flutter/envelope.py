@@ -161,7 +161,7 @@ class Clearance:
         return plot_envelope(self, **kwargs)
 
 
-def clear_envelope(structure, *, aero, method, flow, envelope: FlightEnvelope, classifier=None) -> Clearance:
+def clear_envelope(structure, *, aero, method, flow, envelope: FlightEnvelope, classifier=None, progress=None) -> Clearance:
     """The flutter clearance of ``structure`` over ``envelope`` (module docstring).
 
     Parameters
@@ -172,6 +172,8 @@ def clear_envelope(structure, *, aero, method, flow, envelope: FlightEnvelope, c
     flow : Flow
         The sweep: its true airspeeds in its own air give the EAS range analysed at every altitude.
     envelope : FlightEnvelope
+    progress : callable, optional
+        ``progress(done, total, item)`` after each altitude (``item`` names the next one).
 
     Returns
     -------
@@ -185,9 +187,14 @@ def clear_envelope(structure, *, aero, method, flow, envelope: FlightEnvelope, c
     sweep = flow.with_speed_kind("eas")
     top = float(sweep.given_speeds().speed_max)
     points = []
-    for altitude in envelope.altitudes:
+    total = len(envelope.altitudes)
+    for done, altitude in enumerate(envelope.altitudes):
+        if progress is not None:
+            progress(done, total, f"H = {altitude:,.0f} m")
         matched = matched_point(structure, aero=aero, method=method, flow=sweep, altitude=altitude, classifier=classifier)
         points.append(_point(envelope, altitude, top, matched))
+    if progress is not None:
+        progress(total, total)
     return Clearance(envelope=envelope, points=tuple(points))
 
 

@@ -14,8 +14,9 @@ Mach, velocity and density lists; Rodden & Johnson 1994, ch. 3). The first step 
 fixed-point step :math:`M_1 = M_0 + r(M_0)`, the next ones secant steps through the last two
 points (superlinear; the fixed-point map alone contracts only by :math:`|dM_F/dM|`, 0.3 to 0.6
 for a wing at altitude, and took up to 28 solutions on the Goland wing at 12 km where the secant
-takes 7). An incompressible model has r constant after the first step, so it converges at the
-second solution, which confirms the first. Every step is one
+takes 7). Aerodynamics that do not depend on M (``aero.mach_dependent`` false: no compressibility
+law) make r(M) + M constant, so their first solution is the matched point; its flutter Mach
+number may then exceed 1, which the result's transonic note flags. Every step is one
 :func:`~wingflutter.flutter.analysis.flutter_at`.
 """
 
@@ -48,7 +49,7 @@ class MatchedPoint:
     mach : float or None
         The matched Mach number [-]; None where there is no flutter point in the envelope.
     iterations : int
-        Flutter solutions made (2 for an incompressible model: the second confirms the first).
+        Flutter solutions made (1 for aerodynamics that do not depend on the Mach number).
     converged : bool
         True if the last two Mach numbers agree to :data:`MACH_TOLERANCE` (or there is no flutter).
     result : FlutterResult
@@ -83,7 +84,7 @@ def matched_point(structure, *, aero, method, flow, altitude: float, classifier=
         result = flutter_at(structure, aero=aero, method=method, flow=flow, classifier=classifier, altitude=altitude,
                             mach=mach)
         found = result.flutter_mach
-        if result.flutter_speed is not None and found is not None and not found < 1.0:
+        if aero.mach_dependent and result.flutter_speed is not None and found is not None and not found < 1.0:
             raise InputError(f"at altitude {altitude:g} m the flutter Mach number reaches {found:.4g}: the "
                              "subsonic compressibility law does not apply")
         return result, found
@@ -94,7 +95,7 @@ def matched_point(structure, *, aero, method, flow, altitude: float, classifier=
         result, found = solve(mach)
         if result.flutter_speed is None or found is None:
             return MatchedPoint(altitude=altitude, mach=None, iterations=iteration, converged=True, result=result)
-        if abs(found - mach) <= MACH_TOLERANCE:
+        if not aero.mach_dependent or abs(found - mach) <= MACH_TOLERANCE:
             return MatchedPoint(altitude=altitude, mach=found, iterations=iteration, converged=True, result=result)
         previous, mach = (mach, found - mach), _next_mach(mach, found - mach, previous)
     return MatchedPoint(altitude=altitude, mach=mach, iterations=MAX_ITERATIONS, converged=False, result=result)
