@@ -21,6 +21,7 @@ from wingflutter.atmosphere.flow import Flow
 from wingflutter.core.validate import InputError
 from wingflutter.flutter.analysis import analyze
 from wingflutter.flutter.envelope import clear_envelope
+from validation_registry import validation
 
 RHO0 = 1.225
 MASS = 20.0 * math.pi * RHO0
@@ -47,6 +48,8 @@ SECTION = _section()
 SEA_LEVEL = analyze(SECTION, aero=Steady(), method=PMethod(), flow=_flow())
 
 
+@validation(kind="validation", source="closed form: steady loads are q times the motion, so V_F,EAS is the same at every altitude; V_D,EAS = min(V_D, M_D a sqrt(rho / rho_0)) with a and rho of the ICAO table (references.md sec. 4, 6)",
+            tolerance="1e-9 relative on the margin (refined flutter speed); 1e-6 on V_D,EAS (ambiance against itself through geometric heights)")
 def test_steady_section_margins_follow_the_closed_form():
     flutter = SEA_LEVEL.flutter_speed_eas
     envelope = FlightEnvelope(altitudes=list(ALTITUDES), dive_speed_eas=0.8 * flutter, dive_mach=0.45)
@@ -69,6 +72,8 @@ def test_steady_section_margins_follow_the_closed_form():
 
 
 @pytest.mark.parametrize("factor, cleared", [(1.15 * (1.0 + 1e-4), True), (1.15 * (1.0 - 1e-4), False)])
+@validation(kind="property", source="CS 25.629(b) / 14 CFR 25.629(b) (references.md sec. 6): free from flutter to 1.15 V_D in EAS",
+            tolerance="the verdict turns between 0.9999 and 1.0001 of the required margin")
 def test_verdict_turns_at_the_cs25_margin(factor, cleared):
     dive = SEA_LEVEL.flutter_speed_eas / factor
     envelope = FlightEnvelope(altitudes=[0.0, 6000.0], dive_speed_eas=dive, margin="cs25")
@@ -88,6 +93,8 @@ def test_far23_margin_is_twenty_percent():
     assert "14 CFR 23.629" in clearance.verdict()
 
 
+@validation(kind="validation", source="closed form: torsional divergence q_D = k_alpha / (4 pi b^2 (a + 1/2)) of the steady section (references.md sec. 4)",
+            tolerance="1e-9 relative (closed form against the exact divergence root)")
 def test_divergence_sets_the_critical_speed_by_its_closed_form():
     # Elastic axis aft (a = 0.2) and the mass centre on it: no flutter, torsional divergence at
     # q_D = k_alpha / (4 pi b^2 (a + 1/2)), k_alpha = m r^2 b^2 omega_alpha^2.
