@@ -526,8 +526,13 @@ def _refine(fd, sweep: PKSweep, i: int, j: int, tolerance, max_iterations, toler
     """Brent on the p-k damping of mode j between grid speeds i and i + 1: ``(U, root, ok)``.
 
     The damping is sigma [1/s], or with a ``level`` [-] g - level (g = 2 sigma / omega); an end
-    already past the level, to round-off, is then the crossing.
+    already past the level, to round-off, is then the crossing. The sweep flags a root unstable
+    only above a round-off threshold (:func:`~wingflutter.core.tolerances.is_unstable`), so the
+    flagged step may hold no sign change of sigma itself, whose zero is the flutter point: Brent
+    then brackets the sign change of mode j nearest to it (:func:`_sign_change_near`).
     """
+    if level is None:
+        i = _sign_change_near(sweep.mode_eigenvalues[:, j].real, i)
     u0, u1 = float(sweep.speeds[i]), float(sweep.speeds[i + 1])
     l0, l1 = sweep.mode_eigenvalues[i, j], sweep.mode_eigenvalues[i + 1, j]
     shape = sweep.shapes[i, :, j][None]
@@ -553,6 +558,13 @@ def _refine(fd, sweep: PKSweep, i: int, j: int, tolerance, max_iterations, toler
     else:
         u = bracketed_root(damping, u0, u1, tolerances)
     return float(u), root(u), state["ok"]
+
+
+def _sign_change_near(sigma: np.ndarray, i: int) -> int:
+    """The grid step k nearest to step i (k itself on a tie: the lower) over which ``sigma`` [1/s]
+    changes sign or reaches zero; i where it has none (unconverged points, NaN, count as none)."""
+    changes = np.flatnonzero(sigma[1:] * sigma[:-1] <= 0.0)
+    return i if changes.size == 0 else int(changes[np.argmin(np.abs(changes - i))])
 
 
 def _required_damping(fd, sweep: PKSweep, level, tolerance, max_iterations, tolerances: Tolerances):
