@@ -24,7 +24,7 @@ SWEEP = case_toml(speed_max=250.0, speed_step=1.0) + """
 "section.mass_ratio" = {start = 5.0, stop = 80.0, num = 12}
 "section.cg_offset" = [-0.1, 0.1, 0.3]
 """
-# Analysed design by design (Theodorsen p-k): long enough to be running when a second sweep starts.
+# Analysed design by design (Theodorsen p-k), on worker processes: a sweep with chunks to write.
 SLOW = case_toml(speed_max=250.0, speed_step=1.0, aero='[aero]\nmodel = "theodorsen"\n') + """
 [sweep]
 "section.mass_ratio" = [10.0, 20.0, 30.0, 40.0]
@@ -77,8 +77,14 @@ def test_two_sweeps_into_one_folder(tmp_path):
         while not (out / "sweep.json").exists():
             assert first.poll() is None and time.monotonic() < deadline, first.communicate()
             time.sleep(0.01)
-        second = subprocess.run([sys.executable, "-m", "wingflutter.cli.main", "sweep", str(other), "--out", str(out),
-                                 "--resume", "--quiet"], capture_output=True, text=True, timeout=120)
+        # Stopped while it holds the lock, the first sweep cannot finish before the second asks for it,
+        # however fast the machine; continued, it completes as if nothing had happened.
+        first.send_signal(signal.SIGSTOP)
+        try:
+            second = subprocess.run([sys.executable, "-m", "wingflutter.cli.main", "sweep", str(other), "--out", str(out),
+                                     "--resume", "--quiet"], capture_output=True, text=True, timeout=120)
+        finally:
+            first.send_signal(signal.SIGCONT)
         stdout, stderr = first.communicate(timeout=120)
     finally:
         if first.poll() is None:
