@@ -22,6 +22,20 @@ frequency_ratio = 0.4
 pitch_frequency = 50.0
 """
 
+PLANFORM_SECTION_TOML = """\
+[planform_section]
+planform = "trapezoidal"
+area = 22.5
+aspect_ratio = 7.0
+taper_ratio = 0.316
+wing_loading = 122.0
+elastic_axis = -0.2
+cg_offset = 0.1
+bending_stiffness = 8.0e6
+torsional_stiffness = 5.0e5
+"""
+"""A ``[planform_section]`` table: a trapezoidal wing of 22.5 m^2, AR 7, taper 0.316 (a light aircraft's)."""
+
 QUASI_STEADY_TOML = """\
 [aero]
 model = "quasi-steady"

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from hp_case import PLANFORM_SECTION_TOML
 from wingflutter.core.validate import InputError
 from wingflutter.campaign.planform_designs import sections_from_wing_arrays
 from wingflutter.campaign.runner import compute_chunk, read_results
@@ -222,17 +223,7 @@ def test_example_sweep_command_writes_a_three_panel_map(tmp_path):
 
 def test_solve_command_on_a_planform_case(tmp_path):
     path = tmp_path / "wing.toml"
-    path.write_text("""
-[planform_section]
-planform = "trapezoidal"
-area = 22.5
-aspect_ratio = 7.0
-taper_ratio = 0.316
-wing_loading = 122.0
-elastic_axis = -0.2
-cg_offset = 0.1
-bending_stiffness = 8.0e6
-torsional_stiffness = 5.0e5
+    path.write_text(PLANFORM_SECTION_TOML + """
 [flow]
 speed_max = 300.0
 [aero]

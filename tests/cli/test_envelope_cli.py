@@ -16,7 +16,7 @@ import math
 import pytest
 from click.testing import CliRunner
 
-from hp_case import SECTION_TOML, goland_wing_toml
+from hp_case import PLANFORM_SECTION_TOML, SECTION_TOML, goland_wing_toml
 from wingflutter.cli.main import cli
 from wingflutter.flutter.envelope import clear_envelope
 from wingflutter.flutter.envelope_table import COLUMNS
@@ -30,23 +30,11 @@ dive_speed_eas = {dive}
 dive_mach = 0.3
 margin = "cs25"
 """
-PLANFORM = """\
-[planform_section]
-planform = "trapezoidal"
-area = 22.5
-aspect_ratio = 7.0
-taper_ratio = 0.316
-wing_loading = 122.0
-elastic_axis = -0.2
-cg_offset = 0.1
-bending_stiffness = 8.0e6
-torsional_stiffness = 5.0e5
-"""
 FLOW = "[flow]\naltitude = 0.0\nspeed_kind = \"eas\"\nspeed_min = 0.0\nspeed_max = {top}\nspeed_step = {step}\n"
 CASES = {
     "section": SECTION_TOML + "\n" + FLOW.format(top=200.0, step=1.0),
     "wing": goland_wing_toml(modes=1, flow="").replace("[flow]\n", FLOW.format(top=250.0, step=5.0)),
-    "planform_section": PLANFORM + "\n" + FLOW.format(top=300.0, step=2.0),
+    "planform_section": PLANFORM_SECTION_TOML + "\n" + FLOW.format(top=300.0, step=2.0),
 }
 
 
