@@ -111,9 +111,13 @@ def _annotate_smallest(ax, clearance) -> None:
     point = clearance.smallest
     speed = point.critical_speed_eas if point.critical_speed_eas is not None else point.searched_to_eas
     bound = "at least " if point.margin_is_lower_bound else ""
+    low, high = clearance.envelope.altitudes[0], clearance.envelope.altitudes[-1]
+    # Towards the middle of the axes, so the label stays inside them and off the boundary's end points.
+    upward = high == low or point.altitude <= 0.5 * (low + high)
     ax.annotate(f"smallest margin {bound}{100.0 * point.margin:+.1f} %\nat {point.altitude:,.0f} m",
-                xy=(speed, point.altitude), xytext=(22, -4), textcoords="offset points", ha="left", va="center", fontsize="small",
-                arrowprops=dict(arrowstyle="->", color="0.3", lw=0.8), zorder=6)
+                xy=(speed, point.altitude), xytext=(22, 24 if upward else -24), textcoords="offset points", ha="left",
+                va="bottom" if upward else "top", fontsize="small",
+                bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.6", alpha=0.9), arrowprops=dict(arrowstyle="->", color="0.3", lw=0.8), zorder=6)
 
 
 def _title(clearance) -> str:
