@@ -9,7 +9,9 @@ slowest first), so the table reshapes without copying into one array dimension p
   each key a coordinate variable along it.
 
 Every result column (``flutter_speed``, ``flutter_frequency_hz``, ``mechanism``,
-``divergence_speed``, ``status``, ``notes``) is a variable over those dimensions, and ``design``
+``divergence_speed``, ``status``, ``notes``, and where the sweep has them
+``required_damping_speed`` and the clearance columns, ``cleared`` as a 0 / 1 CF flag variable)
+is a variable over those dimensions, and ``design``
 holds the row index of the other table formats. Variable names are the dotted case keys with
 ``.`` replaced by ``_`` (CF names are letters, digits and underscores); each swept variable keeps
 its key in the attribute ``case_key``, with ``long_name`` and UDUNITS ``units`` from the case-key
@@ -24,6 +26,7 @@ import json
 
 import numpy as np
 
+from wingflutter.campaign.per_design import BOOL_COLUMNS, FLOAT_COLUMNS, TEXT_COLUMNS
 from wingflutter.io.key_labels import key_info
 
 CONVENTIONS = "CF-1.8"
@@ -34,7 +37,11 @@ CF_UNITS = {
     "-": "1", "semichords": "1", "local semichords": "1", "m": "m", "m^2": "m2", "kg/m": "kg m-1",
     "kg/m^2": "kg m-2", "kg/m^3": "kg m-3", "kg m^2/m": "kg m", "rad/s": "rad s-1", "m/s": "m s-1", "1/rad": "rad-1",
     "N/m per m span": "N m-2", "N m/rad per m span": "N rad-1", "N m^2": "N m2", "N m^2/rad": "N m2 rad-1", "ft": "ft",
+    # An equivalent airspeed is a speed; its long_name says which.
+    "m/s EAS": "m s-1",
 }
+#: ``cleared`` (a bool) is stored as a CF flag variable: NetCDF-4 has no boolean type.
+FLAGS = {"flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "not_cleared cleared"}
 RESULT_ATTRS = {
     "flutter_speed": {"long_name": "flutter speed U_F (0 when unstable from U -> 0+)", "units": "m s-1"},
     "flutter_frequency_hz": {"long_name": "flutter frequency f_F", "units": "Hz"},
@@ -42,6 +49,13 @@ RESULT_ATTRS = {
     "mechanism": {"long_name": "flutter mechanism: hard, soft or none (empty for invalid input)"},
     "status": {"long_name": "design status (wingflutter.campaign.status)"},
     "notes": {"long_name": "notes of the per-design analysis"},
+    "required_damping_speed": {"long_name": "first speed at which a mode's damping rises above aero.required_damping",
+                               "units": "m s-1"},
+    "clearance_margin": {"long_name": "smallest clearance margin over the envelope, 100 (V_crit,EAS / V_D,EAS - 1) "
+                                      "(a lower bound where clearance_critical is none)", "units": "percent"},
+    "clearance_altitude": {"long_name": "altitude of the smallest clearance margin", "units": "m"},
+    "clearance_critical": {"long_name": "what sets the critical speed there: flutter, damping, divergence or none"},
+    "cleared": {"long_name": "every altitude of the envelope passes its margin", **FLAGS},
 }
 
 
@@ -93,8 +107,12 @@ def to_dataset(frame, definition, version: str):
         if name in definition.keys:
             continue
         column = frame[name]
-        values = column.to_numpy(dtype=float) if name in ("flutter_speed", "flutter_frequency_hz", "divergence_speed") \
-            else column.astype(str).to_numpy(dtype=object)
+        if name in FLOAT_COLUMNS:
+            values = column.to_numpy(dtype=float)
+        elif name in BOOL_COLUMNS:
+            values = column.to_numpy(dtype=bool).astype(np.int8)
+        else:
+            values = column.astype(str).to_numpy(dtype=object)
         data[name] = xarray.Variable(dims, values.reshape(shape), attrs=RESULT_ATTRS[name])
     attrs = {
         "Conventions": CONVENTIONS,
@@ -119,8 +137,9 @@ def from_dataset(dataset):
         columns[key] = dataset[variable_name(key)].broadcast_like(grid).transpose(*grid.dims).values.ravel()[order]
     for name in dataset.data_vars:
         if name != DESIGN:
-            columns[name] = dataset[name].values.ravel()[order]
+            values = dataset[name].values.ravel()[order]
+            columns[name] = values.astype(bool) if name in BOOL_COLUMNS else values
     import pandas as pd
 
     frame = pd.DataFrame(columns, index=pd.Index(design[order], name=DESIGN))
-    return frame.astype({name: "string" for name in ("mechanism", "status", "notes") if name in frame})
+    return frame.astype({name: "string" for name in TEXT_COLUMNS if name in frame})

@@ -20,9 +20,13 @@ names, then ``flutter_speed`` [m/s], ``flutter_frequency_hz`` [Hz], ``mechanism`
 (``hard``/``soft``/``none``, empty for invalid designs), ``divergence_speed`` [m/s] and
 ``status`` (:mod:`wingflutter.campaign.status`: ``flutter``, ``unstable from zero``,
 ``no flutter in envelope``, ``divergence first``, ``not converged``, ``invalid input: <message>``).
-Missing speeds are NaN. Sweeps of models analysed design by
-design (Theodorsen, Jones, Peters, with any method) add a last column ``notes``: the notes of
-each result, e.g. where a p-k iteration did not converge (empty when there are none).
+Missing speeds are NaN. Sweeps analysed design by design (Theodorsen, Jones, Peters, with any
+method; wings; flight conditions, structural damping, a required damping level, an envelope:
+:mod:`wingflutter.campaign.flight_keys`) add a last column ``notes``: the notes of each result,
+e.g. where a p-k iteration did not converge (empty when there are none); with
+``aero.required_damping`` in the base case a ``required_damping_speed`` [m/s] column, and with an
+``[envelope]`` the clearance columns ``clearance_margin`` [%], ``clearance_altitude`` [m],
+``clearance_critical`` and ``cleared`` (:mod:`wingflutter.campaign.per_design`), before ``notes``.
 """
 
 from __future__ import annotations
@@ -42,6 +46,9 @@ import numpy as np
 from wingflutter.core.validate import InputError, positive_int
 from wingflutter.campaign import status as statuses
 from wingflutter.campaign.batch import MECHANISMS, solve_batch
+# analyse_one and design_status are this module's API too (benchmarks, tests).
+from wingflutter.campaign.per_design import (CLEARANCE_COLUMNS, RESULT_COLUMNS, TEXT_COLUMNS,  # noqa: F401
+                                             analyse_designs, analyse_one, design_status)
 from wingflutter.campaign.store import (MANIFEST_NAME, ChunkInvalid, ChunkRecord, ChunkStore, Manifest,
                                         ManifestUnreadable, frame_to_parquet_bytes, lock_folder, read_manifest,
                                         records_of, verified_records)
@@ -51,7 +58,6 @@ from wingflutter.io.tempfiles import create_beside, remove_temporaries
 
 FREE_PLUNGE = ("plunge stiffness is 0 (free plunge): the sweep's exact boundary needs k_h > 0; "
                "analyse this design alone with 'wingflutter solve'")
-RESULT_COLUMNS = ("flutter_speed", "flutter_frequency_hz", "mechanism", "divergence_speed", "status")
 FORMATS = ("parquet", "netcdf", "csv")
 SUFFIX = {"parquet": "parquet", "netcdf": "nc", "csv": "csv"}
 DEFAULT_CHUNK_SIZE = 100_000
@@ -112,7 +118,7 @@ def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
         columns = dict(definition.values(start, stop))
         columns.update(analyse_designs(definition, start, stop))
         frame = pd.DataFrame(columns, index=pd.RangeIndex(start, stop, name="design"))
-        return frame.astype({"mechanism": "string", "status": "string", "notes": "string"})
+        return frame.astype({name: "string" for name in TEXT_COLUMNS if name in frame})
     arrays, bad = design_arrays(definition, start, stop)
     messages = _messages(definition, start, bad)
     # With k_h = 0 the static stiffness det(K0 + U^2 K2) vanishes at every speed (rigid plunge), so
@@ -139,52 +145,6 @@ def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
     return frame.astype({"mechanism": "string", "status": "string"})
 
 
-def design_status(result, speed_max: float) -> str:
-    """Status of one analysed design (:func:`wingflutter.campaign.status.status_codes`): the
-    :class:`~wingflutter.flutter.result.FlutterResult` ``result`` in an envelope up to ``speed_max`` [m/s]."""
-    code = statuses.status_codes(_nan(result.flutter_speed), _nan(result.divergence_speed), speed_max,
-                                 result.unstable_from_zero, result.model.get("converged") is not False)
-    return str(statuses.status_names(code))
-
-
-def _nan(value) -> float:
-    return math.nan if value is None else float(value)
-
-
-def analyse_one(tables: dict) -> tuple:
-    """``(flutter_speed, flutter_frequency_hz, mechanism, divergence_speed, status, notes)`` of one design.
-
-    Runs ``case.method.analyze`` on the case built by :func:`case_from_dict` from ``tables``.
-    Refused inputs, and inputs the analysis cannot handle numerically, give the status
-    ``invalid input: <message>`` (one bad design never stops a sweep). ``notes`` joins the
-    result's notes (p-k non-convergence, instability from U -> 0+, ...) with ``"; "``.
-    """
-    try:
-        case = case_from_dict(tables)
-        result = case.method.analyze(case.structure, case.aero, case.flow, case.classifier)
-    except InputError as exc:
-        return math.nan, math.nan, "", math.nan, f"{statuses.INVALID}: " + " ".join(str(exc).split()), ""
-    except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-        message = " ".join(str(exc).split())
-        return (math.nan, math.nan, "", math.nan, f"{statuses.INVALID}: the analysis failed ({type(exc).__name__}: {message})",
-                "")
-    return (_nan(result.flutter_speed), _nan(result.flutter_frequency_hz), str(result.mechanism),
-            _nan(result.divergence_speed), design_status(result, case.flow.grid.speed_max), "; ".join(result.notes))
-
-
-def analyse_designs(definition: SweepDefinition, start: int, stop: int) -> dict:
-    """Result columns of designs ``start <= i < stop`` analysed one by one (models without the
-    vectorised boundary, wings): the :data:`RESULT_COLUMNS` plus ``notes``."""
-    rows = [analyse_one(definition.design_table(i)) for i in range(start, stop)]
-    names = RESULT_COLUMNS + ("notes",)
-    columns = {name: [row[j] for row in rows] for j, name in enumerate(names)}
-    for name in ("flutter_speed", "flutter_frequency_hz", "divergence_speed"):
-        columns[name] = np.asarray(columns[name], dtype=float)
-    for name in ("mechanism", "status", "notes"):
-        columns[name] = np.asarray(columns[name], dtype=object)
-    return columns
-
-
 @dataclass
 class RunSummary:
     """Outcome of :func:`run_sweep`.
@@ -208,6 +168,11 @@ class RunSummary:
         Further counts (``with notes`` for per-design analyses).
     lowest_parameters : dict
         The swept values of that design, by dotted key (empty when no design flutters).
+    clearance : dict
+        With an ``[envelope]``: ``cleared`` (designs cleared), ``valid`` (designs with a
+        clearance margin) and, when there is one, the smallest ``margin`` [%] over the designs,
+        its ``design``, ``altitude`` [m], ``critical`` and the design's swept values
+        (``parameters``); empty without an envelope.
     """
 
     designs: int
@@ -220,6 +185,7 @@ class RunSummary:
     seconds: float
     extra: dict = field(default_factory=dict)
     lowest_parameters: dict = field(default_factory=dict)
+    clearance: dict = field(default_factory=dict)
 
 
 def _manifest(definition: SweepDefinition, chunk_size: int) -> dict:
@@ -378,7 +344,8 @@ def run_sweep(definition: SweepDefinition, out, *, fmt: str = "parquet", chunk_s
             manifest.flush()
         chunks = VerifiedChunks(store, manifest, definition, chunk_size)
         table = assemble(chunks, n_chunks, fmt, definition)
-        summary = summarise(chunks, n_chunks, keys=definition.keys, notes=not definition.vectorised)
+        summary = summarise(chunks, n_chunks, keys=definition.keys, notes=not definition.vectorised,
+                            clearance=definition.clearance)
     return RunSummary(designs=definition.size, chunks=n_chunks, computed=len(todo) + chunks.recomputed, table=table,
                       seconds=time.perf_counter() - t0, **summary)
 
@@ -501,18 +468,23 @@ def _assemble_parquet(chunks: VerifiedChunks, n_chunks: int, tmp: str) -> None:
             writer.close()
 
 
-def summarise(chunks: VerifiedChunks, n_chunks: int, *, keys=(), notes: bool = False) -> dict:
+def summarise(chunks: VerifiedChunks, n_chunks: int, *, keys=(), notes: bool = False, clearance: bool = False) -> dict:
     """Status counts and the lowest flutter speed with its design's swept values, read chunk by chunk.
 
     ``keys`` are the swept columns reported for the lowest design (``lowest_parameters``). With
     ``notes`` (tables of per-design analyses) ``extra["with notes"]`` counts the designs whose
-    result carries notes (p-k non-convergence and the like).
+    result carries notes (p-k non-convergence and the like). With ``clearance`` (a base case with
+    an ``[envelope]``) ``clearance`` counts the cleared designs and names the smallest margin.
     """
     counts: dict[str, int] = {}
     lowest, where, parameters = None, None, {}
     noted = 0
+    cleared = _ClearanceSummary(keys) if clearance else None
     for k in range(n_chunks):
-        frame = chunks.frame(k, columns=[*keys, "flutter_speed", "status", *(["notes"] if notes else [])])
+        frame = chunks.frame(k, columns=[*keys, "flutter_speed", "status", *(["notes"] if notes else []),
+                                         *(CLEARANCE_COLUMNS if clearance else [])])
+        if cleared is not None:
+            cleared.add(frame)
         if notes:
             noted += int((frame["notes"].fillna("").astype(str) != "").sum())
         status = frame["status"].astype(str)
@@ -528,7 +500,32 @@ def summarise(chunks: VerifiedChunks, n_chunks: int, *, keys=(), notes: bool = F
     out = {"counts": counts, "lowest_flutter_speed": lowest, "lowest_design": where, "lowest_parameters": parameters}
     if notes:
         out["extra"] = {"with notes": noted}
+    if cleared is not None:
+        out["clearance"] = cleared.summary
     return out
+
+
+class _ClearanceSummary:
+    """The cleared designs and the smallest clearance margin, gathered chunk by chunk."""
+
+    def __init__(self, keys) -> None:
+        self.keys = tuple(keys)
+        self.summary = {"cleared": 0, "valid": 0}
+
+    def add(self, frame) -> None:
+        """Count the designs of one chunk's ``frame`` and keep its smallest margin if it is the lowest yet."""
+        self.summary["cleared"] += int(frame["cleared"].astype(bool).sum())
+        margins = frame["clearance_margin"].astype(float)
+        valid = margins.dropna()
+        self.summary["valid"] += int(valid.size)
+        if not valid.size:
+            return
+        i = valid.idxmin()
+        if "margin" in self.summary and not valid[i] < self.summary["margin"]:
+            return
+        self.summary.update(margin=float(valid[i]), design=int(i), altitude=float(frame.at[i, "clearance_altitude"]),
+                            critical=str(frame.at[i, "clearance_critical"]),
+                            parameters={key: _plain(frame.at[i, key]) for key in self.keys})
 
 
 def _plain(value):
@@ -542,10 +539,13 @@ def read_results(path):
 
     path = Path(path)
     if path.suffix == ".csv":
+        header = pd.read_csv(path, nrows=0).columns
         frame = pd.read_csv(path, index_col="design", keep_default_na=False, na_values=[""],
-                            dtype={"mechanism": "string", "status": "string"})
+                            dtype={name: "string" for name in TEXT_COLUMNS if name in header and name != "notes"})
         # CSV cannot tell an empty string (the mechanism of an invalid design) from a missing value.
-        frame["mechanism"] = frame["mechanism"].fillna("")
+        for name in ("mechanism", "clearance_critical"):
+            if name in frame:
+                frame[name] = frame[name].fillna("")
         return frame
     if path.suffix == ".nc":
         import xarray

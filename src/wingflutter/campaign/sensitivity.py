@@ -84,6 +84,9 @@ def _derivative(tables: dict, key: str, which: str) -> float:
     if conditions:
         raise InputError(f"sensitivities use the density and lift slope of the tables; {', '.join(conditions)} "
                          "is not supported here: give flow.density, incompressible")
+    if case.structure.structural_damping:
+        raise InputError("sensitivities use the exact boundary of an undamped section (real springs); "
+                         "structure.damping is not supported here: give 0 or leave it out")
     model, apparent_mass = _model(case)
     if model not in ("steady", "quasi-steady"):
         raise InputError(f"sensitivities need the exact boundary: aero.model must be steady or quasi-steady, got {model!r}")

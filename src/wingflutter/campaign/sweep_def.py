@@ -48,16 +48,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wingflutter.core.validate import InputError
-from wingflutter.campaign import planform_designs, wing_designs
+from wingflutter.campaign import flight_keys, planform_designs, wing_designs
 from wingflutter.campaign.batch import MODELS
 from wingflutter.io.case import (AERO_KEYS, FLOW_KEYS, FLOW_NAME_KEYS, SECTION_KEYS, aero_from_table, case_from_dict, check_keys,
-                                 check_tables, parse_toml, read_text, uses_flight_conditions)
+                                 check_tables, parse_toml, read_text)
 from wingflutter.io.key_labels import key_label
 
 SWEEPABLE = (
     tuple(f"section.{k}" for k in SECTION_KEYS)
     + tuple(f"flow.{k}" for k in FLOW_KEYS if k not in FLOW_NAME_KEYS)
     + ("aero.lift_slope", "aero.coalescence_tolerance")
+    + flight_keys.SWEEPABLE
     + planform_designs.SWEEPABLE
     + wing_designs.SWEEPABLE
 )
@@ -67,7 +68,7 @@ STRUCTURES = {
     "planform_section": "a wing's planform, loading and EI, GJ",
     "wing": "a strip-theory cantilever wing",
 }
-SWEEP_TABLES = (*STRUCTURES, "flow", "aero", "sweep")
+SWEEP_TABLES = (*STRUCTURES, "flow", "aero", "structure", flight_keys.ENVELOPE, "sweep")
 SPEC_MARKERS = ("start", "random", "latin_hypercube")
 MAX_DESIGNS = 10**12
 MAX_LIST = 10**6
@@ -129,11 +130,23 @@ class SweepDefinition:
     @property
     def vectorised(self) -> bool:
         """True when the model has the exact vectorised boundary of :mod:`wingflutter.campaign.batch`
-        (a section's steady or quasi-steady model in air given by its density, incompressible;
-        wings, and a flight condition of :data:`~wingflutter.io.case.FLIGHT_CONDITION_KEYS`, are
-        analysed design by design)."""
+        (a section's steady or quasi-steady model in air given by its density, incompressible,
+        undamped, for the g = 0 crossing); wings, and the sweeps of
+        :func:`~wingflutter.campaign.flight_keys.per_design_reasons` (a flight condition, structural
+        damping, a required damping level, an envelope), are analysed design by design."""
         return (self.model in MODELS and wing_designs.WHERE not in self.base
-                and not uses_flight_conditions(self.base, self.keys))
+                and not flight_keys.per_design_reasons(self.base, self.keys, self.axes))
+
+    @property
+    def required_damping(self) -> bool:
+        """True when the base case sets ``aero.required_damping`` (the table's ``required_damping_speed`` column)."""
+        aero = self.base.get("aero")
+        return isinstance(aero, dict) and "required_damping" in aero
+
+    @property
+    def clearance(self) -> bool:
+        """True when the base case has an ``[envelope]``: every design is cleared over it (the ``clearance_*`` columns)."""
+        return flight_keys.ENVELOPE in self.base
 
     @property
     def numeric_keys(self) -> tuple[str, ...]:
@@ -202,7 +215,8 @@ def _flatten(table: dict, prefix: str = "") -> dict:
     return out
 
 
-STRING_KEYS = ("planform_section.mapping", "aero.model", "aero.method", *(f"flow.{k}" for k in FLOW_NAME_KEYS))
+STRING_KEYS = ("planform_section.mapping", "aero.model", "aero.method", "aero.compressibility",
+               *(f"flow.{k}" for k in FLOW_NAME_KEYS))
 
 
 def _check_key(key: str) -> None:
@@ -211,7 +225,7 @@ def _check_key(key: str) -> None:
                          f"run one sweep per {key.split('.', 1)[1]}")
     if key in SWEEPABLE:
         return
-    reason = wing_designs.unsweepable_hint(key)
+    reason = wing_designs.unsweepable_hint(key) or flight_keys.unsweepable_hint(key)
     if reason:
         raise InputError(reason)
     table = key.split(".", 1)[0]
@@ -374,6 +388,7 @@ def sweep_from_dict(data: dict) -> SweepDefinition:
         raise InputError(f"the sweep holds {size:,} designs, more than the {MAX_DESIGNS:,} allowed")
     structure = structures[0] if structures else None
     _check_structure_keys(structure, keys)
+    flight_keys.check_flight_keys(base, keys, structure)
     if structure == "wing":
         wing_designs.check_wing_template(base, keys)
         model, apparent_mass = wing_designs.base_model(base, keys)
@@ -383,7 +398,10 @@ def sweep_from_dict(data: dict) -> SweepDefinition:
             check_keys(base.get("flow", {}), FLOW_KEYS, "flow")
         else:
             _check_template(base, keys)
-        aero, _, _ = aero_from_table({k: v for k, v in base.get("aero", {}).items() if f"aero.{k}" not in keys})
+        try:
+            aero, _, _ = aero_from_table(flight_keys.aero_template(base, keys))
+        except InputError as exc:
+            raise InputError(f"base case: {exc}") from None
         model, apparent_mass = aero.name, bool(getattr(aero, "apparent_mass", False))
     return SweepDefinition(base=base, axes=axes, keys=keys, model=model, apparent_mass=apparent_mass, raw=data)
 
@@ -400,7 +418,7 @@ def _check_structure_keys(structure: str | None, keys) -> None:
 
 
 FLOW_PLACEHOLDERS = {"density": 1.0}
-AERO_PLACEHOLDERS = {"lift_slope": 6.0, "coalescence_tolerance": 0.1}
+AERO_PLACEHOLDERS = {"lift_slope": 6.0, "coalescence_tolerance": 0.1, "mach": 0.0}
 
 
 def _check_template(base: dict, keys) -> None:
@@ -416,6 +434,9 @@ def _check_template(base: dict, keys) -> None:
     template["section"] = {k: PLACEHOLDERS.get(k, v) for k, v in template.get("section", {}).items()}
     template["flow"] = {k: FLOW_PLACEHOLDERS[k] for k in template.get("flow", {}) if k in FLOW_PLACEHOLDERS}
     template["aero"] = {k: AERO_PLACEHOLDERS.get(k, v) for k, v in template.get("aero", {}).items()}
+    # [structure] and [envelope] are checked by flight_keys.check_flight_keys; their values per design.
+    template.pop("structure", None)
+    template.pop(flight_keys.ENVELOPE, None)
     try:
         case_from_dict(template)
     except InputError as exc:

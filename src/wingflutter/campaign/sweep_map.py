@@ -1,6 +1,7 @@
 """What the automatic map of a sweep shows: its two keys, their labels, units and scales, and its title.
 
-The map is drawn over the first two numeric swept keys that take at least two distinct values;
+A sweep whose base case has an ``[envelope]`` has a second map, of the smallest clearance margin
+(:func:`clearance_spec`). The maps are drawn over the first two numeric swept keys that take at least two distinct values;
 any further swept key is held at its middle value (:func:`wingflutter.plotting.maps.middle_values`,
 named in the map's title). Labels and units come from the case-key tables
 (:mod:`wingflutter.io.key_labels`); a key swept as a ``scale = "log"`` range or sample set is drawn
@@ -9,11 +10,13 @@ on a log axis. The title names the model and the parameters the sweep keeps fixe
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from wingflutter.campaign.flight_keys import ENVELOPE_PLACEHOLDERS
 from wingflutter.campaign.sweep_def import SweepDefinition, _flatten
+from wingflutter.io.envelope_case import envelope_from_table
 from wingflutter.io.key_labels import KEY_TABLES, key_label
 
 
@@ -31,6 +34,10 @@ class MapSpec:
         ``"log"`` or ``"linear"`` per swept numeric key.
     title : str
         Model and fixed parameters.
+    quantity : str
+        The coloured column: ``"flutter_speed"`` or ``"clearance_margin"``.
+    threshold : float or None
+        The required clearance margin [%] (``clearance_margin`` maps whose ``envelope.margin`` is not swept).
     """
 
     x: str
@@ -38,6 +45,8 @@ class MapSpec:
     labels: dict
     scales: dict
     title: str
+    quantity: str = "flutter_speed"
+    threshold: float | None = None
 
 
 def distinct_values(definition: SweepDefinition, key: str) -> int:
@@ -73,6 +82,28 @@ def map_spec(definition: SweepDefinition) -> MapSpec | None:
     )
 
 
+def clearance_spec(definition: SweepDefinition) -> MapSpec | None:
+    """The :class:`MapSpec` of the clearance-margin map of a sweep with an ``[envelope]``, or None
+    (no envelope, or fewer than two keys span an axis). The required margin is the threshold of
+    the colours unless ``envelope.margin`` is swept (then it differs between designs)."""
+    spec = map_spec(definition)
+    if spec is None or not definition.clearance:
+        return None
+    table = dict(definition.base["envelope"])
+    table.update({key.split(".", 1)[1]: ENVELOPE_PLACEHOLDERS[key.split(".", 1)[1]] for key in definition.keys
+                  if key.startswith("envelope.")})
+    envelope = envelope_from_table(table)
+    swept = "envelope.margin" in definition.keys
+    heights = envelope.altitudes
+    span = f"H = {heights[0]:,.0f} m" if len(heights) == 1 else \
+        f"H = {heights[0]:,.0f} to {heights[-1]:,.0f} m ({len(heights)} altitudes)"
+    rule = "margin swept" if swept else f"required {envelope.margin_label}"
+    title = (f"smallest clearance margin over {span}, {rule}; {definition.model} aerodynamics"
+             f"{' with apparent mass' if definition.apparent_mass else ''}; fixed: {fixed_text(definition, envelope=True)}")
+    return replace(spec, title=title, quantity="clearance_margin",
+                   threshold=None if swept else 100.0 * (envelope.margin - 1.0))
+
+
 def model_text(definition: SweepDefinition) -> str:
     """The aerodynamic model (and method) of the sweep's base case."""
     method = definition.base.get("aero", {}).get("method")
@@ -80,16 +111,17 @@ def model_text(definition: SweepDefinition) -> str:
             f"{f' (method {method})' if method else ''}")
 
 
-def fixed_text(definition: SweepDefinition) -> str:
-    """``symbol = value unit`` of every documented scalar key of the base case that is not swept."""
+def fixed_text(definition: SweepDefinition, envelope: bool = False) -> str:
+    """``symbol = value unit`` of every documented scalar key of the base case that is not swept
+    (with ``envelope``, those of ``[envelope]`` too, but its margin, which the clearance title names)."""
     parts = []
     for table, content in definition.base.items():
-        if table == "aero" or not isinstance(content, dict):
+        if table == "aero" or not isinstance(content, dict) or (table == "envelope" and not envelope):
             continue
         for name, value in content.items():
             key = f"{table}.{name}"
             if (name not in KEY_TABLES.get(table, {}) or key in definition.keys or isinstance(value, (dict, list, bool))
-                    or key.startswith("flow.speed_")):
+                    or key.startswith("flow.speed_") or key == "envelope.margin"):
                 continue
             label = key_label(key)
             unit = "" if label.unit in ("", "-") else f" {label.unit}"
@@ -101,4 +133,4 @@ def fixed_text(definition: SweepDefinition) -> str:
     return ", ".join(parts)
 
 
-__all__ = ["MapSpec", "distinct_values", "key_scale", "map_keys", "map_spec"]
+__all__ = ["MapSpec", "clearance_spec", "distinct_values", "key_scale", "map_keys", "map_spec"]

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 
 from wingflutter.core.validate import InputError
+from wingflutter.campaign.flight_keys import aero_template
 from wingflutter.io.case import FLOW_KEYS, check_keys
 from wingflutter.io.key_labels import FACTOR, PROPERTY_FIELDS
 from wingflutter.io.wing_case import CHORD_LAW_KEYS, PROPERTY_KEYS, WING_KEYS, wing_aero_from_table
@@ -147,7 +148,7 @@ def _check_field(wing: dict, swept: set, prop: str, field: str) -> None:
 
 def base_model(base: dict, keys) -> tuple[str, bool]:
     """Name of the strip model of the base case's ``[aero]`` and whether it has apparent mass."""
-    aero, _, _ = wing_aero_from_table({k: v for k, v in base.get("aero", {}).items() if f"aero.{k}" not in keys})
+    aero, _, _ = wing_aero_from_table(aero_template(base, keys))
     return aero.name, bool(getattr(aero, "apparent_mass", False))
 
 

@@ -19,6 +19,7 @@ EXIT_WORKER_DIED = 1
 # The automatic map reads the whole table into memory and contours it: beyond this it is skipped.
 MAP_MAX_DESIGNS = 1_000_000
 MAP_NAME = "flutter_map.png"
+CLEARANCE_MAP_NAME = "clearance_map.png"
 
 
 def map_axes(definition) -> tuple[str, str] | None:
@@ -29,24 +30,26 @@ def map_axes(definition) -> tuple[str, str] | None:
     return map_keys(definition)
 
 
-def write_map(definition, table_path: Path, out: Path) -> Path | None:
-    """Write ``OUT/flutter_map.png`` (one panel per planform when that key is swept), if it applies."""
+def write_map(definition, table_path: Path, out: Path, clearance: bool = False) -> Path | None:
+    """Write ``OUT/flutter_map.png`` (one panel per planform when that key is swept), or with
+    ``clearance`` ``OUT/clearance_map.png`` (the smallest clearance margin), if it applies."""
     import re
 
     from wingflutter.campaign.runner import read_results
-    from wingflutter.campaign.sweep_map import map_spec
+    from wingflutter.campaign.sweep_map import clearance_spec, map_spec
     from wingflutter.io.export import save_figure_atomic
     from wingflutter.io.tempfiles import remove_temporaries
     from wingflutter.plotting.maps import plot_flutter_map
 
-    spec = map_spec(definition)
+    spec = clearance_spec(definition) if clearance else map_spec(definition)
     if spec is None or definition.size > MAP_MAX_DESIGNS:
         return None
+    name = CLEARANCE_MAP_NAME if clearance else MAP_NAME
     # The caller holds the folder's lock: a temporary map is a killed run's.
-    remove_temporaries(out, re.escape(MAP_NAME), suffix=Path(MAP_NAME).suffix)
+    remove_temporaries(out, re.escape(name), suffix=Path(name).suffix)
     figure = plot_flutter_map(read_results(table_path), spec.x, spec.y, labels=spec.labels, scales=spec.scales,
-                              title=spec.title)
-    return save_figure_atomic(figure, out / MAP_NAME)
+                              title=spec.title, quantity=spec.quantity, threshold=spec.threshold)
+    return save_figure_atomic(figure, out / name)
 
 
 def check_options(chunk_size: int | None, workers: int | None, local: bool = False, scheduler: str | None = None) -> None:
@@ -137,8 +140,23 @@ def summary_lines(summary, definition) -> list[str]:
         where = ", ".join(f"{key} = {_value(v)}" for key, v in summary.lowest_parameters.items())
         rows.append(("lowest flutter speed", f"{fmt(summary.lowest_flutter_speed, 'm/s', 8)} at {where} "
                                              f"(design {summary.lowest_design})"))
+    rows.extend(clearance_rows(summary.clearance))
     rows.append(("time", f"{summary.seconds:.3g} s ({rate:,.0f} designs/s)"))
     return [f"{label:<22}: {value}" for label, value in rows] + [f"wrote {summary.table}"]
+
+
+def clearance_rows(clearance: dict) -> list[tuple[str, str]]:
+    """Summary rows of a sweep with an ``[envelope]``: the cleared designs and the smallest margin (none without)."""
+    if not clearance:
+        return []
+    rows = [("cleared", f"{clearance['cleared']:,} of the {clearance['valid']:,} designs with a clearance margin")]
+    if "margin" in clearance:
+        where = ", ".join(f"{key} = {_value(v)}" for key, v in clearance["parameters"].items())
+        bound = " (a lower bound: nothing critical in the speeds analysed)" if clearance["critical"] == "none" else \
+            f" ({clearance['critical']})"
+        rows.append(("smallest margin", f"{clearance['margin']:+.1f} % at {clearance['altitude']:,.0f} m{bound}, at "
+                                        f"{where} (design {clearance['design']})"))
+    return rows
 
 
 @click.command("sweep", short_help="Flutter and divergence of every design of a sweep file.")
@@ -166,8 +184,11 @@ def sweep_command(sweep_file: Path, out: Path, fmt_name: str, scheduler, resume:
 
     Writes one row per design: the swept keys, flutter_speed [m/s], flutter_frequency_hz,
     mechanism, divergence_speed [m/s] and status (and notes, for models analysed design by
-    design). When at least two numeric keys are swept, also writes flutter_map.png: U_F over the
-    first two (the others at their middle value), one panel per planform when that key is swept.
+    design); with aero.required_damping, required_damping_speed [m/s]; with an [envelope] table,
+    each design's clearance: clearance_margin [%], clearance_altitude [m], clearance_critical
+    and cleared. When at least two numeric keys are swept, also writes flutter_map.png: U_F over
+    the first two (the others at their middle value), one panel per planform when that key is
+    swept; with an [envelope], clearance_map.png too, the smallest clearance margin.
 
     SWEEP_FILE is a case file (README.md, section "Case files (TOML)") plus a [sweep] table
     whose keys are dotted case keys ("section.mass_ratio") and whose values are lists, ranges,
@@ -214,15 +235,18 @@ def sweep_command(sweep_file: Path, out: Path, fmt_name: str, scheduler, resume:
 
 
 def _map_lines(definition, summary, out: Path) -> None:
-    """Write the automatic map, if it applies, and say so (or why it was skipped)."""
+    """Write the automatic maps, if they apply, and say so (or why they were skipped)."""
     if map_axes(definition) is None:
         return
-    try:
-        figure = write_map(definition, summary.table, out)
-    except (ValueError, RuntimeError) as exc:
-        # The results are complete; a map matplotlib cannot contour (collinear or coincident
-        # designs) is a convenience lost, not a failed sweep.
-        click.echo(f"map skipped: the designs cannot be contoured ({' '.join(str(exc).split())})")
-        return
-    click.echo(f"wrote {figure}" if figure else
-               f"map skipped: {definition.size:,} designs is more than the {MAP_MAX_DESIGNS:,} drawn automatically")
+    for clearance in (False, True)[:1 + definition.clearance]:
+        try:
+            figure = write_map(definition, summary.table, out, clearance=clearance)
+        except (ValueError, RuntimeError) as exc:
+            # The results are complete; a map matplotlib cannot contour (collinear or coincident
+            # designs) is a convenience lost, not a failed sweep.
+            click.echo(f"map skipped: the designs cannot be contoured ({' '.join(str(exc).split())})")
+            return
+        click.echo(f"wrote {figure}" if figure else
+                   f"map skipped: {definition.size:,} designs is more than the {MAP_MAX_DESIGNS:,} drawn automatically")
+        if figure is None:
+            return

@@ -4,8 +4,9 @@ Every table of a case file documents its keys as ``"symbol, description [unit]"`
 ``"symbol [unit]"``, ``"symbol = formula [unit]"``, ``"description [unit]"``):
 :data:`~wingflutter.io.case.SECTION_KEYS`, :data:`~wingflutter.io.case.FLOW_KEYS`,
 :data:`~wingflutter.io.case.AERO_KEYS`,
-:data:`~wingflutter.io.planform_case.PLANFORM_SECTION_KEYS` and
-:data:`~wingflutter.io.wing_case.WING_KEYS`. :func:`describe` parses such a string once, into the
+:data:`~wingflutter.io.planform_case.PLANFORM_SECTION_KEYS`,
+:data:`~wingflutter.io.wing_case.WING_KEYS`, :data:`~wingflutter.io.wing_case.WING_STRUCTURE_KEYS`
+(``[structure]``) and :data:`~wingflutter.io.envelope_case.ENVELOPE_KEYS`. :func:`describe` parses such a string once, into the
 words, symbol, definition and unit of the key; the two views of that one parse are
 
 * :func:`key_label`, for axis labels: ``"mass ratio mu [-]"``;
@@ -24,8 +25,9 @@ import re
 from dataclasses import dataclass
 
 from wingflutter.io.case import AERO_KEYS, FLOW_KEYS, SECTION_KEYS
+from wingflutter.io.envelope_case import ENVELOPE_KEYS
 from wingflutter.io.planform_case import PLANFORM_SECTION_KEYS
-from wingflutter.io.wing_case import CHORD_LAW_KEYS, CHORD_LAW_PROPERTIES, PROPERTY_KEYS, WING_KEYS
+from wingflutter.io.wing_case import CHORD_LAW_KEYS, CHORD_LAW_PROPERTIES, PROPERTY_KEYS, WING_KEYS, WING_STRUCTURE_KEYS
 
 _UNIT = re.compile(r"\s*\[([^\]]*)\]")
 # The first word of a description is a symbol when it stands alone ("mu = ...", "a, elastic axis
@@ -59,6 +61,9 @@ KEY_TABLES = {
     "aero": AERO_KEYS,
     "planform_section": PLANFORM_SECTION_KEYS,
     "wing": WING_KEYS,
+    "structure": WING_STRUCTURE_KEYS,
+    # A swept margin is a number, the factor; the case table also documents the rules' names.
+    "envelope": {**ENVELOPE_KEYS, "margin": "factor on V_D (EAS) the critical speed must reach [-]"},
     **{f"wing.{name}": _property_fields(name) for name in PROPERTY_KEYS},
 }
 #: The fields of each spanwise ``[wing]`` property, by property name.

@@ -1,8 +1,18 @@
-"""Design maps of a sweep: flutter speed over two swept parameters.
+"""Design maps of a sweep: flutter speed, or smallest clearance margin, over two swept parameters.
 
-The flutter speed U_F [m/s] of the designs whose status is ``flutter`` is coloured on round
-levels (a colour bar with round ticks); every other status (``divergence first``, ``no flutter in
-envelope``, ``invalid input``, ...) is a region of its own light colour, named in the legend.
+The map colours one quantity of the results table (:data:`QUANTITIES`), on round levels (a colour
+bar with round ticks):
+
+* ``"flutter_speed"`` (the default): U_F [m/s] of the designs whose status is ``flutter``; every
+  other status (``divergence first``, ``no flutter in envelope``, ``invalid input``, ...) is a
+  region of its own light colour, named in the legend;
+* ``"clearance_margin"``: the smallest clearance margin [%] of every design that has one (a sweep
+  whose base case has an ``[envelope]``); the designs without one (``invalid input``) are regions
+  as above. Given the required margin (``threshold``), the levels below it are red and those from
+  it up green, so the cleared designs are the green ones; without it the designs that are not
+  ``cleared`` are marked with a cross. Designs whose margin is only a lower bound (nothing critical
+  in the speeds analysed, ``clearance_critical`` = ``none``) are marked with a plus.
+
 A full grid is drawn cell by cell, one cell per design centred on it (on a log axis the cell
 edges are the geometric midpoints), so nothing is interpolated; scattered (random or
 Latin-hypercube) designs are contoured through a Delaunay triangulation of the flutter designs,
@@ -17,14 +27,18 @@ nothing of the case keys.
 from __future__ import annotations
 
 import textwrap
+from dataclasses import dataclass
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
-RESULT_COLUMNS = {"flutter_speed", "flutter_frequency_hz", "mechanism", "divergence_speed", "status", "notes"}
+RESULT_COLUMNS = {"flutter_speed", "flutter_frequency_hz", "mechanism", "divergence_speed", "status", "notes",
+                  "required_damping_speed", "clearance_margin", "clearance_altitude", "clearance_critical", "cleared"}
+"""The columns of a results table that are not swept keys."""
 FLUTTER = "flutter"
 UNSTABLE_FROM_ZERO = "unstable from zero"
 STATUS_COLOURS = {
@@ -43,6 +57,27 @@ LEVELS = 12
 PLAIN_RANGE = (1e-2, 1e4)
 LOG_TICKS = (1.0, 2.0, 5.0)
 """Labelled ticks per decade of a log axis."""
+NO_CRITICAL = "none"
+"""``clearance_critical`` of a design whose margin is a lower bound."""
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """What a map colours: a results column, its name (artist ``gid`` prefix), colour-bar label and colour map."""
+
+    column: str
+    name: str
+    label: str
+    cmap: str
+
+
+QUANTITIES = {
+    "flutter_speed": Quantity("flutter_speed", "flutter speed", "flutter speed U_F [m/s]", "viridis"),
+    "clearance_margin": Quantity("clearance_margin", "clearance margin", "smallest clearance margin [%]", "RdYlGn"),
+}
+# The parts of RdYlGn the levels below and from the threshold take: clearly red and clearly green,
+# the pale yellow middle left out so that no level reads as either.
+BELOW, ABOVE = (0.0, 0.35), (0.65, 1.0)
 TITLE_FONT = 10
 # Characters per title line: the figure width [in] over the mean glyph width, about 0.55 em.
 GLYPH_EM = 0.55
@@ -92,6 +127,18 @@ def _select(table, chosen: dict):
     return table[mask]
 
 
+def mapped_values(table, quantity: Quantity) -> tuple[np.ndarray, np.ndarray]:
+    """The coloured value of every row (NaN where it has none) and the region of each row without one
+    (its :func:`status_names`; ``flutter`` where there is a value)."""
+    status = status_names(table)
+    if quantity.column == "flutter_speed":
+        values = np.where(status == FLUTTER, table["flutter_speed"].to_numpy(dtype=float), np.nan)
+    else:
+        values = table[quantity.column].to_numpy(dtype=float)
+    regions = np.where(np.isfinite(values), FLUTTER, status)
+    return values, regions
+
+
 def status_names(table) -> np.ndarray:
     """Status of every row: ``invalid input: <message>`` grouped as ``invalid input``, and a flutter
     speed of 0 (the results' mark of a design unstable from U -> 0+) as ``unstable from zero``."""
@@ -126,22 +173,26 @@ def _status_colours(statuses) -> dict:
     return {s: STATUS_COLOURS.get(s) or next(extra) for s in statuses}
 
 
-def _draw(ax, part, x: str, y: str, norm, cmap, colours: dict, scales: dict):
-    """Cells (grid) or contours and markers (scattered) of one panel; returns the U_F mappable."""
+def _draw(ax, part, x: str, y: str, norm, cmap, colours: dict, scales: dict, quantity: Quantity, marks: dict):
+    """Cells (grid) or contours and markers (scattered) of one panel; returns the mappable of the quantity."""
     xs, ys = part[x].to_numpy(dtype=float), part[y].to_numpy(dtype=float)
-    status = status_names(part)
-    flutter = status == FLUTTER
-    speed = np.where(flutter, part["flutter_speed"].to_numpy(dtype=float), np.nan)
+    speed, status = mapped_values(part, quantity)
     if xs.size < 3:
         ax.text(0.5, 0.5, "fewer than 3 designs here", ha="center", va="center", transform=ax.transAxes)
         return None
+    for label, (marker, pick) in marks.items():
+        chosen = pick(part) & np.isfinite(speed)
+        if chosen.any():
+            ax.scatter(xs[chosen], ys[chosen], marker=marker, color="k", s=14, linewidths=0.7, zorder=4,
+                       gid=f"marks:{label}")
     ux, uy = np.unique(xs), np.unique(ys)
     if ux.size * uy.size == xs.size and ux.size > 1 and uy.size > 1:
-        return _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, scales.get(x), scales.get(y))
-    return _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours)
+        return _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, scales.get(x), scales.get(y),
+                          quantity.name)
+    return _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours, quantity.name)
 
 
-def _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, x_scale, y_scale):
+def _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, x_scale, y_scale, name):
     ix, iy = np.searchsorted(ux, xs), np.searchsorted(uy, ys)
     grid = np.full((uy.size, ux.size), np.nan)
     grid[iy, ix] = speed
@@ -152,10 +203,10 @@ def _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, x_scale, 
         codes[iy, ix] = [names.index(s) if s in colours else np.nan for s in status]
         ax.pcolormesh(ex, ey, np.ma.masked_invalid(codes), cmap=ListedColormap([colours[s] for s in names]),
                       vmin=-0.5, vmax=len(names) - 0.5, gid="status cells")
-    return ax.pcolormesh(ex, ey, np.ma.masked_invalid(grid), cmap=cmap, norm=norm, gid="flutter speed cells")
+    return ax.pcolormesh(ex, ey, np.ma.masked_invalid(grid), cmap=cmap, norm=norm, gid=f"{name} cells")
 
 
-def _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours):
+def _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours, name):
     import matplotlib.tri as mtri
 
     filled = None
@@ -167,7 +218,7 @@ def _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours):
             flutter_tri = mtri.Triangulation(xs, ys, tri.triangles[inside])
             filled = ax.tricontourf(flutter_tri, np.where(keep, speed, 0.0), levels=norm.boundaries, cmap=cmap, norm=norm)
     ax.scatter(xs[keep], ys[keep], c=speed[keep], cmap=cmap, norm=norm, s=12, edgecolors="k", linewidths=0.3,
-               zorder=3, gid="flutter speed points")
+               zorder=3, gid=f"{name} points")
     for name, colour in colours.items():
         pick = status == name
         if pick.any():
@@ -197,9 +248,9 @@ def _format_axis(ax, which: str, values: np.ndarray, label: str, scale: str) -> 
 
 
 def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: dict | None = None, levels=None,
-                     cmap: str = "viridis", labels: dict | None = None, scales: dict | None = None,
-                     title: str | None = None):
-    """Map of the flutter speed over swept keys ``x`` and ``y``.
+                     cmap: str | None = None, labels: dict | None = None, scales: dict | None = None,
+                     title: str | None = None, quantity: str = "flutter_speed", threshold: float | None = None):
+    """Map of the flutter speed (or of another :data:`QUANTITIES` column) over swept keys ``x`` and ``y``.
 
     Parameters
     ----------
@@ -213,22 +264,31 @@ def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: 
         Values of the other swept keys to show (default: the middle value of each,
         :func:`middle_values`); named in the title.
     levels : sequence of float, optional
-        Colour levels of U_F [m/s] (default: round numbers, :func:`flutter_levels`).
-    cmap : str
+        Colour levels of the quantity (default: round numbers, :func:`flutter_levels`).
+    cmap : str, optional
+        Colour map (default the quantity's: viridis for U_F, RdYlGn for the clearance margin).
     labels : dict, optional
         Axis label (name and unit) per key; default the key itself.
     scales : dict, optional
         ``"linear"`` or ``"log"`` per key (default linear).
     title : str, optional
         First line of the title (e.g. the model and the fixed parameters).
+    quantity : {"flutter_speed", "clearance_margin"}
+        The column coloured (module docstring).
+    threshold : float, optional
+        ``clearance_margin`` only: the required margin [%]; a level boundary, red below, green from it up.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The cells of a grid carry ``gid`` ``"flutter speed cells"`` (and ``"status cells"``).
+        The cells of a grid carry ``gid`` ``"<name> cells"`` (``"flutter speed cells"``,
+        ``"clearance margin cells"``; and ``"status cells"``).
     """
     labels, scales = dict(labels or {}), dict(scales or {})
-    for key in (x, y):
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity must be one of {', '.join(QUANTITIES)}, got {quantity!r}")
+    chosen_quantity = QUANTITIES[quantity]
+    for key in (x, y, *([] if quantity == "flutter_speed" else [quantity])):
         if key not in table.columns:
             raise ValueError(f"{key!r} is not a column of the results table; columns: {', '.join(table.columns)}")
     panel = _panel_key(table, x, y, panel)
@@ -240,28 +300,70 @@ def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: 
     fig, axes = plt.subplots(1, len(values), figsize=(4.4 * len(values) + 2.6, 4.6), squeeze=False, sharex=True,
                              sharey=True, layout="constrained")
     try:
-        _fill(fig, axes, shown, x, y, panel, values, levels, cmap, labels, scales, table)
+        _fill(fig, axes, shown, x, y, panel, values, labels, scales, table,
+              _Colours(chosen_quantity, levels, cmap, None if quantity == "flutter_speed" else threshold))
     except BaseException:
         # a figure that cannot be drawn (designs that cannot be triangulated) is not left open
         plt.close(fig)
         raise
     width = int(fig.get_figwidth() * 72.0 / (GLYPH_EM * TITLE_FONT))
-    fig.suptitle(_title(title, middle, dict(where or {}), labels, width), fontsize=TITLE_FONT)
+    fig.suptitle(_title(title, middle, dict(where or {}), labels, width, chosen_quantity), fontsize=TITLE_FONT)
     return fig
 
 
-def _fill(fig, axes, shown, x: str, y: str, panel, values, levels, cmap, labels: dict, scales: dict, table) -> None:
-    """Panels, axes, colour bar and status legend of :func:`plot_flutter_map`."""
-    status = status_names(shown)
-    bounds = np.asarray(levels, dtype=float) if levels is not None else flutter_levels(
-        shown["flutter_speed"].to_numpy(dtype=float)[status == FLUTTER])
-    colour_map = plt.get_cmap(cmap)
-    norm = BoundaryNorm(bounds, colour_map.N)
+@dataclass(frozen=True)
+class _Colours:
+    """The colouring asked of :func:`plot_flutter_map`: quantity, levels, colour map and threshold."""
+
+    quantity: Quantity
+    levels: object
+    cmap: str | None
+    threshold: float | None
+
+    def norm(self, values: np.ndarray):
+        """Level boundaries, colour map and norm for the finite ``values`` shown."""
+        if self.levels is not None:
+            bounds = np.asarray(self.levels, dtype=float)
+        else:
+            finite = values[np.isfinite(values)]
+            bounds = flutter_levels(finite if self.threshold is None else np.append(finite, self.threshold))
+        if self.threshold is not None and bounds[0] < self.threshold < bounds[-1]:
+            bounds = np.union1d(bounds, [self.threshold])
+        base = plt.get_cmap(self.cmap or self.quantity.cmap)
+        if self.threshold is None:
+            return bounds, base, BoundaryNorm(bounds, base.N)
+        below = int(np.sum(bounds[1:] <= self.threshold))
+        above = bounds.size - 1 - below
+        colours = [*base(np.linspace(*BELOW, max(below, 1)))[:below], *base(np.linspace(*ABOVE, max(above, 1)))[:above]]
+        return bounds, ListedColormap(colours), BoundaryNorm(bounds, len(colours))
+
+    def marks(self) -> dict:
+        """Markers drawn over designs: label -> (marker, row selector)."""
+        if self.quantity.column != "clearance_margin":
+            return {}
+        marks = {"margin a lower bound (nothing critical in the speeds analysed)":
+                 ("+", lambda part: _column(part, "clearance_critical", "").astype(str) == NO_CRITICAL)}
+        if self.threshold is None:
+            marks["not cleared"] = ("x", lambda part: ~_column(part, "cleared", True).astype(bool))
+        return marks
+
+
+def _column(part, name: str, missing) -> np.ndarray:
+    """Column ``name`` of ``part`` as an array, or ``missing`` in every row of a table without it."""
+    return part[name].to_numpy() if name in part.columns else np.full(len(part), missing, dtype=object)
+
+
+def _fill(fig, axes, shown, x: str, y: str, panel, values, labels: dict, scales: dict, table, colouring: _Colours) -> None:
+    """Panels, axes, colour bar, marker and status legend of :func:`plot_flutter_map`."""
+    quantity = colouring.quantity
+    mapped, status = mapped_values(shown, quantity)
+    bounds, colour_map, norm = colouring.norm(mapped)
     colours = _status_colours([s for s in dict.fromkeys(status) if s != FLUTTER])
+    marks = colouring.marks()
     mappable = None
     for ax, value in zip(axes[0], values):
         part = shown if panel is None else _select(shown, {panel: value})
-        mappable = _draw(ax, part, x, y, norm, colour_map, colours, scales) or mappable
+        mappable = _draw(ax, part, x, y, norm, colour_map, colours, scales, quantity, marks) or mappable
         if panel is not None:
             ax.set_title(f"{labels.get(panel, panel.rsplit('.', 1)[-1])} = {_text(value)}", fontsize=10)
     first = axes[0][0]
@@ -270,16 +372,24 @@ def _fill(fig, axes, shown, x: str, y: str, panel, values, levels, cmap, labels:
     for ax in axes[0]:
         ax.set_xlabel(x_label)
     if mappable is not None:
-        fig.colorbar(mappable, ax=list(axes[0]), label="flutter speed U_F [m/s]", ticks=bounds, spacing="proportional")
-    if colours:
-        fig.legend([Patch(facecolor=c, edgecolor="0.3") for c in colours.values()], list(colours),
-                   loc="outside lower center", ncols=min(len(colours), 3), frameon=False, fontsize="small",
-                   title="designs without a flutter speed", title_fontsize="small")
+        bar = fig.colorbar(mappable, ax=list(axes[0]), label=quantity.label, ticks=bounds, spacing="proportional")
+        if colouring.threshold is not None and bounds[0] <= colouring.threshold <= bounds[-1]:
+            bar.ax.axhline(colouring.threshold, color="k", linewidth=1.5)
+            bar.set_ticks(bounds, labels=[f"{b:g} required" if b == colouring.threshold else f"{b:g}" for b in bounds])
+    drawn = [label for label in marks if any(a.get_gid() == f"marks:{label}" for ax in axes[0] for a in ax.collections)]
+    handles = [Patch(facecolor=c, edgecolor="0.3") for c in colours.values()]
+    handles += [Line2D([], [], linestyle="none", marker=marks[label][0], color="k") for label in drawn]
+    # One legend: its title names the regions when they are all it holds, else each region says so.
+    names = list(colours) if not drawn else [f"{s} (no {quantity.name})" for s in colours]
+    if handles:
+        fig.legend(handles, [*names, *drawn], loc="outside lower center", ncols=min(len(handles), 3), frameon=False,
+                   fontsize="small", title=f"designs without a {quantity.name}" if colours and not drawn else None,
+                   title_fontsize="small")
 
 
-def _title(title: str | None, middle: dict, given: dict, labels: dict, width: int) -> str:
+def _title(title: str | None, middle: dict, given: dict, labels: dict, width: int, quantity: Quantity) -> str:
     """The caller's title, then the values the other swept keys are held at."""
-    lines = [title or "flutter speed map"]
+    lines = [title or f"{quantity.name} map"]
     for held, how in ((middle, "at the middle of their swept values"), (given, "at")):
         if held:
             # a no-break space keeps each "key = value" on one line when the title wraps
@@ -288,4 +398,4 @@ def _title(title: str | None, middle: dict, given: dict, labels: dict, width: in
     return "\n".join(textwrap.fill(line, width) for line in lines)
 
 
-__all__ = ["flutter_levels", "middle_values", "plot_flutter_map", "status_names"]
+__all__ = ["QUANTITIES", "Quantity", "flutter_levels", "mapped_values", "middle_values", "plot_flutter_map", "status_names"]
