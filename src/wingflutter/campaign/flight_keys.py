@@ -87,7 +87,7 @@ def check_flight_keys(base: dict, keys, structure: str | None) -> None:
 
 def _check_air(base: dict, keys) -> None:
     flow = _table(base, "flow")
-    given = [f"flow.{k}" for k in AIR_KEYS if f"flow.{k}" in keys or k in flow]
+    given = sorted((f"flow.{k}" for k in AIR_KEYS if f"flow.{k}" in keys or k in flow), key=lambda k: k not in keys)
     if len(given) > 1:
         a, b = given[:2]
         raise InputError(f"conflicting keys {a} ({_where(a, keys)}) and {b} ({_where(b, keys)}): give one of them "

@@ -29,10 +29,17 @@ swept as ``"wing.semi_span"``, ``"wing.torsional_stiffness"`` and, for the spanw
 ``"wing.torsional_stiffness.factor"`` or ``"wing.torsional_stiffness.root_value"``
 (:mod:`wingflutter.campaign.wing_designs`). A base case has one of these three tables.
 
+The base case may also hold ``[structure]`` (the structural damping) and ``[envelope]`` (the flight
+envelope every design is cleared over); the flight-condition, damping and envelope keys
+(``flow.altitude``, ``structure.damping``, ``aero.mach``, ``envelope.dive_speed_eas``, ...) and
+their conflicts are those of :mod:`wingflutter.campaign.flight_keys`.
+
 A section's steady and quasi-steady models are solved for a whole chunk at once by the exact
 vectorised boundary (:mod:`wingflutter.campaign.batch`); every other model and method of a case
-file (Theodorsen, Jones, Peters; p, p-k, k), and every wing, is analysed design by design inside
-each chunk (:mod:`wingflutter.campaign.runner`), chunks still running in parallel.
+file (Theodorsen, Jones, Peters; p, p-k, k), every wing, and every sweep that sets what that
+boundary cannot represent (a flight condition, structural damping, a required damping level, an
+envelope) is analysed design by design inside each chunk (:mod:`wingflutter.campaign.per_design`),
+chunks still running in parallel.
 """
 
 from __future__ import annotations

@@ -98,16 +98,20 @@ def clearance_spec(definition: SweepDefinition) -> MapSpec | None:
     span = f"H = {heights[0]:,.0f} m" if len(heights) == 1 else \
         f"H = {heights[0]:,.0f} to {heights[-1]:,.0f} m ({len(heights)} altitudes)"
     rule = "margin swept" if swept else f"required {envelope.margin_label}"
-    title = (f"smallest clearance margin over {span}, {rule}; {definition.model} aerodynamics"
-             f"{' with apparent mass' if definition.apparent_mass else ''}; fixed: {fixed_text(definition, envelope=True)}")
+    title = f"smallest clearance margin over {span}, {rule}; {aero_text(definition)}; fixed: {fixed_text(definition, envelope=True)}"
     return replace(spec, title=title, quantity="clearance_margin",
                    threshold=None if swept else 100.0 * (envelope.margin - 1.0))
 
 
 def model_text(definition: SweepDefinition) -> str:
+    """The mapped quantity and the aerodynamic model (and method) of the sweep's base case."""
+    return f"flutter speed, {aero_text(definition)}"
+
+
+def aero_text(definition: SweepDefinition) -> str:
     """The aerodynamic model (and method) of the sweep's base case."""
     method = definition.base.get("aero", {}).get("method")
-    return (f"flutter speed, {definition.model} aerodynamics{' with apparent mass' if definition.apparent_mass else ''}"
+    return (f"{definition.model} aerodynamics{' with apparent mass' if definition.apparent_mass else ''}"
             f"{f' (method {method})' if method else ''}")
 
 
