@@ -64,19 +64,35 @@ def section_aero_matrix(k, semichord: float, elastic_axis: float, density: float
     return SectionAeroMatrix(semichord, elastic_axis, density, circulation, lift_slope)(k)
 
 
+def section_aero_terms(semichord, elastic_axis, density, lift_slope=TWO_PI):
+    """The constant matrices of :math:`Q(k) = -k^2 Q_m + ik(Q_r + C(k) Q_{cr}) + C(k) Q_{cs}` (module docstring).
+
+    Parameters
+    ----------
+    semichord, elastic_axis, density, lift_slope : array_like
+        b [m], a [-], rho [kg/m^3], C_L_alpha [1/rad] of one section or of arrays of sections.
+
+    Returns
+    -------
+    tuple of ndarray, each of shape ``broadcast + (2, 2)``
+        ``(Q_m, Q_r, Q_cr, Q_cs)``: apparent mass, apparent damping, circulatory damping and
+        circulatory stiffness, so that ``0.5 rho U^2 Q(k) q`` is the generalised force.
+    """
+    b, rho = (np.asarray(v, dtype=float)[..., None, None] for v in (semichord, density))
+    scale = -2.0 / rho
+    m_nc, c_nc = apparent_mass_matrices(semichord, elastic_axis, density)
+    c_c, k_c = circulatory_matrices(semichord, elastic_axis, density, lift_slope)
+    return scale * m_nc / b**2, scale * c_nc / b, scale * c_c / b, scale * k_c
+
+
 class SectionAeroMatrix:
     """Q(k) of one section with its constant matrices assembled once (see :func:`section_aero_matrix`)."""
 
     def __init__(self, semichord: float, elastic_axis: float, density: float, circulation, lift_slope: float = TWO_PI):
         self.semichord = float(semichord)
         self.circulation = circulation
-        scale = -2.0 / float(density)
-        m_nc, c_nc = apparent_mass_matrices(semichord, elastic_axis, density)
-        c_c, k_c = circulatory_matrices(semichord, elastic_axis, density, lift_slope)
-        self._mass = scale * m_nc / self.semichord**2
-        self._rate = scale * c_nc / self.semichord
-        self._circ_rate = scale * c_c / self.semichord
-        self._circ_stiffness = scale * k_c
+        self._mass, self._rate, self._circ_rate, self._circ_stiffness = section_aero_terms(
+            semichord, elastic_axis, density, lift_slope)
 
     def __call__(self, k):
         """Q(k), shape ``k.shape + (2, 2)``, complex."""
@@ -149,4 +165,4 @@ class Theodorsen(_FrequencyDomainModel):
         return theodorsen(k)
 
 
-__all__ = ["Theodorsen", "section_aero_matrix", "section_frequency_domain"]
+__all__ = ["Theodorsen", "section_aero_matrix", "section_aero_terms", "section_frequency_domain"]

@@ -41,6 +41,7 @@ __all__ = [
     "LagStateMatrices",
     "jones",
     "theodorsen",
+    "theodorsen_derivative",
 ]
 
 # Below this |k| the first-order small-k series is exact to double precision (its remainder is
@@ -165,6 +166,35 @@ def theodorsen(k):
     out[large] = _large_k_series(magnitude[large])
     out = np.where(k < 0.0, np.conj(out), out)
     return out[()]
+
+
+def theodorsen_derivative(k, c=None):
+    """dC/dk [-] of Theodorsen's function, from C(k) itself.
+
+    With :math:`\rho = iH_0/H_1`, :math:`C = 1/(1 + \rho)` and the recurrences
+    :math:`H_0' = -H_1`, :math:`H_1' = H_0 - H_1/k` (DLMF 10.6.2), :math:`\rho' = -i + i\rho^2 + \rho/k`,
+    so that
+
+    .. math::
+
+        \frac{dC}{dk} = -\rho' C^2 = i(2C - 1) - \frac{C(1 - C)}{k}.
+
+    Parameters
+    ----------
+    k : array_like of float
+        Reduced frequency [-], k > 0.
+    c : array_like of complex, optional
+        :func:`theodorsen` at ``k``, if already evaluated.
+
+    Returns
+    -------
+    numpy.ndarray of complex or complex
+        Same shape as ``k``. For k >> 1 the two terms cancel to :math:`i/(8k^2)`, with an absolute
+        error of about eps / k.
+    """
+    k = _real_array("k", k)
+    c = theodorsen(k) if c is None else np.asarray(c, dtype=complex)
+    return (1j * (2.0 * c - 1.0) - c * (1.0 - c) / k)[()]
 
 
 class LagStateMatrices(NamedTuple):

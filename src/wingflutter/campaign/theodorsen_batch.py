@@ -1,0 +1,185 @@
+"""Exact flutter of many typical sections with Theodorsen aerodynamics at once: the p-k answer, batched.
+
+The designs are arrays of the :class:`~wingflutter.structure.section.TypicalSection` fields, as
+for the steady batch (:mod:`wingflutter.campaign.batch`), assembled by the per-design path's
+functions (:func:`~wingflutter.structure.section.section_mass_matrix`,
+:func:`~wingflutter.structure.section.section_stiffness_matrix`,
+:func:`~wingflutter.aero.theodorsen.section_aero_terms`) and solved by
+:func:`wingflutter.numerics.harmonic_batch.harmonic_flutter`: the lowest speed in the envelope where
+a p-k root crosses to growth, the flutter point of ``analyze(section, aero=Theodorsen(),
+method=PK())`` (and of ``KMethod``).
+
+**Instability from U -> 0+** follows the p-k method: with an envelope from ``speed_min = 0``, a
+design whose root at rest grows (:func:`~wingflutter.flutter.detection.growing_at_rest` of the
+roots at the p-k method's first speed, :data:`~wingflutter.flutter.pk.ZERO_SPEED` times the top
+speed) has U_F = 0 at that root's frequency (k_F infinite).
+
+**Divergence**: the lowest U > 0 with :math:`\\det(K - \\tfrac12\\rho U^2 \\operatorname{Re} Q(0)) = 0`,
+a quadratic in :math:`U^2` (:func:`~wingflutter.flutter.pk.divergence_from_static`).
+
+**Status** by :func:`~wingflutter.campaign.status.status_codes`; a design the batch cannot decide
+(:class:`~wingflutter.numerics.harmonic_batch.HarmonicFlutter` ``decided``) is ``not converged``.
+The hard / soft mechanism is not classified here.
+
+Designs are solved in blocks of :data:`BLOCK`; no Python loop runs over designs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.aero.theodorsen import section_aero_terms
+from wingflutter.campaign.status import status_codes
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES
+from wingflutter.flutter.detection import growing_at_rest
+from wingflutter.flutter.pk import ZERO_SPEED
+from wingflutter.numerics.harmonic_batch import (SectionArrays, harmonic_flutter, mixed_determinant, rest_roots,
+                                                still_air_roots)
+from wingflutter.numerics.hurwitz import quadratic_roots
+from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
+
+# Designs per block: the scan holds about 30 complex arrays of (designs x window points), some
+# 90 points, so 4096 designs keep a block's temporaries near 100 MB while numpy's per-call
+# overhead stays small beside the arithmetic (benchmarks/bench_theodorsen_batch.py).
+BLOCK = 4096
+# A still-air root damped by more than this many times the p-k method's neutral band
+# (core.tolerances.unstable |p|_max) cannot grow at rest: at the p-k method's first speed,
+# ZERO_SPEED U_max, its aerodynamic growth is a fraction ZERO_SPEED U_max |dp/dU| / |p| of order
+# 1e-7 U_max / (b omega), which would have to exceed 2^10 x 2^-20 = 1e-3.
+REST_MARGIN = 2.0**10
+FIELDS = ("semichord", "mass_per_span", "pitch_inertia", "elastic_axis", "cg_offset", "plunge_stiffness",
+          "pitch_stiffness", "structural_damping", "density", "lift_slope", "speed_min", "speed_max")
+
+
+@dataclass(frozen=True)
+class TheodorsenBatchResult:
+    """Per-design results, arrays of shape (n,).
+
+    Attributes
+    ----------
+    flutter_speed : float array
+        U_F [m/s]: NaN where there is none in the envelope or the design is not decided, 0.0 when
+        unstable from U -> 0+.
+    flutter_frequency : float array
+        omega_F [rad/s] (NaN where U_F is).
+    reduced_frequency : float array
+        k_F = omega_F b / U_F [-] (infinite when unstable from U -> 0+).
+    divergence_speed : float array
+        Lowest U_D [m/s] at any speed, NaN where there is none.
+    status : int8 array
+        Index into :data:`wingflutter.campaign.status.STATUSES`.
+    unstable_from_zero : bool array
+    """
+
+    flutter_speed: np.ndarray
+    flutter_frequency: np.ndarray
+    reduced_frequency: np.ndarray
+    divergence_speed: np.ndarray
+    status: np.ndarray
+    unstable_from_zero: np.ndarray
+
+
+def section_arrays(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
+                   pitch_stiffness, structural_damping, density, lift_slope) -> SectionArrays:
+    """The :class:`~wingflutter.numerics.harmonic_batch.SectionArrays` of arrays of designs (n,)."""
+    b, m, i_a, a, x_a, kh, ka, g, rho, cla = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (
+        semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness,
+        structural_damping, density, lift_slope)))
+    return SectionArrays(mass=section_mass_matrix(m, i_a, b, x_a), stiffness=section_stiffness_matrix(kh, ka),
+                         structural_damping=g, aero=section_aero_terms(b, a, rho, cla), density=rho, semichord=b)
+
+
+def solve_theodorsen_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
+                           pitch_stiffness, density, structural_damping=0.0, lift_slope=2.0 * math.pi, speed_min=0.0,
+                           speed_max=250.0) -> TheodorsenBatchResult:
+    """Flutter (the p-k method's first onset) and divergence of every design, vectorised.
+
+    Parameters
+    ----------
+    semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness : array_like
+        The :class:`~wingflutter.structure.section.TypicalSection` fields per design
+        (b [m], m [kg/m], I_alpha [kg m^2/m], a [-], x_alpha [-], k_h [N/m/m], k_alpha [N m/rad/m]).
+    density : array_like
+        rho [kg/m^3].
+    structural_damping : array_like
+        g [-] (stiffness K(1 + ig)).
+    lift_slope : array_like
+        C_L_alpha [1/rad] of the circulatory terms.
+    speed_min, speed_max : array_like
+        The envelope [m/s].
+
+    Returns
+    -------
+    TheodorsenBatchResult
+
+    Raises
+    ------
+    ValueError
+        If a plunge stiffness is not positive: the p-k and k methods need every mode oscillatory
+        in vacuo, and so does this solver. Other fields are assumed valid (see
+        :mod:`wingflutter.campaign.sweep_def`).
+    """
+    values = dict(semichord=semichord, mass_per_span=mass_per_span, pitch_inertia=pitch_inertia,
+                  elastic_axis=elastic_axis, cg_offset=cg_offset, plunge_stiffness=plunge_stiffness,
+                  pitch_stiffness=pitch_stiffness, structural_damping=structural_damping, density=density,
+                  lift_slope=lift_slope, speed_min=speed_min, speed_max=speed_max)
+    inputs = dict(zip(FIELDS, np.broadcast_arrays(*(np.atleast_1d(np.asarray(values[f], dtype=float)) for f in FIELDS))))
+    bad = ~(inputs["plunge_stiffness"] > 0.0)
+    if bad.any():
+        raise ValueError(f"plunge_stiffness must be positive for the Theodorsen batch (every mode oscillatory in vacuo), "
+                         f"got {inputs['plunge_stiffness'][bad][0]!r}")
+    n = inputs["semichord"].shape[0]
+    parts = [_solve_block({f: x[s:s + BLOCK] for f, x in inputs.items()}) for s in range(0, n, BLOCK)]
+    return TheodorsenBatchResult(**{name: np.concatenate([p[name] for p in parts]) for name in parts[0]})
+
+
+def _solve_block(x: dict) -> dict:
+    lo, hi = x.pop("speed_min"), x.pop("speed_max")
+    sections = section_arrays(**x)
+    onset = harmonic_flutter(sections, lo, hi)
+    speed, omega, k = onset.speed.copy(), onset.frequency.copy(), onset.reduced_frequency.copy()
+    from_zero, omega_rest = _unstable_from_rest(sections, lo, hi)
+    speed[from_zero] = 0.0
+    omega[from_zero] = omega_rest[from_zero]
+    k[from_zero] = np.inf
+    decided = onset.decided | from_zero
+    divergence = _divergence(sections)
+    return {"flutter_speed": speed, "flutter_frequency": omega, "reduced_frequency": k, "divergence_speed": divergence,
+            "status": status_codes(speed, divergence, hi, from_zero, decided), "unstable_from_zero": from_zero}
+
+
+def _unstable_from_rest(sections: SectionArrays, lo, hi):
+    """The p-k method's instability from U -> 0+ per design, and the growing root's frequency [rad/s] (NaN if none).
+
+    Only an envelope from ``speed_min = 0`` can be, and only a design with a still-air root within
+    :data:`REST_MARGIN` times the p-k method's neutral band of the axis (a damped root lies
+    :math:`g\omega/2` below it) is solved for its tangent; the others cannot grow at rest.
+    """
+    omega = np.full(lo.shape, np.nan)
+    p0 = still_air_roots(sections)
+    near = np.abs(p0.real) <= REST_MARGIN * DEFAULT_TOLERANCES.unstable * np.max(np.abs(p0), axis=1, keepdims=True)
+    rows = np.flatnonzero((lo == 0.0) & near.any(axis=1))
+    from_zero = np.zeros(lo.shape, bool)
+    if rows.size:
+        roots, slopes = rest_roots(sections.take(rows), ZERO_SPEED * np.maximum(hi[rows], 1.0))
+        growing = growing_at_rest(roots, slopes, DEFAULT_TOLERANCES)
+        grows = growing.any(axis=1)
+        from_zero[rows] = grows
+        omega[rows[grows]] = roots[grows, np.argmax(growing[grows], axis=1)].imag
+    return from_zero, omega
+
+
+def _divergence(sections: SectionArrays) -> np.ndarray:
+    """Lowest U > 0 [m/s] with det(K - 0.5 rho U^2 Re Q(0)) = 0, NaN where there is none; Re Q(0) = Q_cs (C(0) = 1)."""
+    k = sections.stiffness
+    q0 = 0.5 * sections.density[:, None, None] * sections.aero[3]
+    mixed = mixed_determinant
+    roots, _ = quadratic_roots(0.5 * mixed(k, k), -mixed(k, q0), 0.5 * mixed(q0, q0))
+    with np.errstate(invalid="ignore"):
+        return np.sqrt(np.fmin(*(np.where(w > 0.0, w, np.nan) for w in roots)))
+
+
+__all__ = ["TheodorsenBatchResult", "section_arrays", "solve_theodorsen_batch"]

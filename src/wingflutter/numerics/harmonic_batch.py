@@ -1,0 +1,599 @@
+"""Exact flutter of many Theodorsen typical sections at once: the harmonic flutter equation, batched.
+
+At a flutter point a p-k root is :math:`p = i\\omega`, and the p-k equation is the harmonic
+flutter equation (:mod:`wingflutter.numerics.pk_equation`)
+
+.. math::
+
+    \\det F(U, k) = 0, \\qquad F = -\\omega^2 M + K(1 + ig) - \\tfrac12\\rho U^2 Q(k), \\qquad \\omega = kU/b,
+
+two real equations in two real unknowns per design. Divided by :math:`-\\omega^2` it is the k
+method's eigenproblem (:mod:`wingflutter.flutter.k_method`) at zero artificial damping,
+
+.. math::
+
+    \\det\\left(A(k) - Z K_c\\right) = 0, \\qquad A(k) = M + \\frac{\\rho b^2}{2k^2} Q(k), \\qquad
+    K_c = (1 + ig)K, \\qquad Z = 1/\\omega^2 \\text{ real},
+
+in the unknowns (k, Z). With Theodorsen's :math:`Q(k) = -k^2 Q_m + ik(Q_r + C Q_{cr}) + C Q_{cs}`
+(:func:`~wingflutter.aero.theodorsen.section_aero_terms`) and :math:`u = 1/k`,
+
+.. math::
+
+    A(k) = P_0 + w_1 P_1 + w_2 P_2 + w_3 P_3, \\qquad (w_1, w_2, w_3) = (iu,\\; iuC(k),\\; u^2 C(k)),
+
+:math:`P_0 = M - \\tfrac12\\rho b^2 Q_m`, :math:`(P_1, P_2, P_3) = \\tfrac12\\rho b^2 (Q_r, Q_{cr}, Q_{cs})`.
+For a 2 x 2 K, :math:`\\det(A - Z_0 K)/\\det K = Z_0^2 - T Z_0 + D` with T linear and D quadratic
+in the w's: 4 + 10 real coefficients per design (:func:`coefficients`) are all a design
+contributes, and the w's depend on k alone. The damped roots are :math:`Z = Z_0/(1 + ig)`, and
+the k method's artificial damping of a branch is :math:`\\gamma = \\operatorname{Im} Z / \\operatorname{Re} Z`.
+
+**1. Bracket.** Every design scans a window of a logarithmic lattice of k common to all designs,
+:math:`k_j = 10^{j/\\text{POINTS\\_PER\\_DECADE}}`, so that C(k) is evaluated once per lattice point
+for the whole batch and T, D of every design at every point are two matrix products (designs that
+share a window start are one product). The window spans the k method's starting grid
+(:meth:`~wingflutter.flutter.k_method.KMethod.k_grid`): from :data:`K_LOW` times the lowest
+still-air frequency times b / U_max to :data:`K_HIGH` times the highest times b / U_low,
+:math:`U_{low} = \\max(U_{min},` :data:`LOW_SPEED` :math:`U_{max})`. The two roots Z_0 at each point
+are labelled by continuity (nearest neighbours from point to point), and each sign change of
+:math:`\\gamma` of a branch with a real frequency (Re Z > 0) at both ends is a bracket.
+
+**2. Polish.** Newton in ln k on :math:`\\gamma(k)` of the bracketed branch (the root of the
+quadratic nearest the branch's last value), with dC/dk exact
+(:func:`~wingflutter.aero.theodorsen_function.theodorsen_derivative`), kept inside the bracket
+by bisection; then :math:`\\omega = (\\operatorname{Re} Z)^{-1/2}`, U = omega b / k.
+
+**3. Direction, as the p-k method reads it.** The p-k root through the flutter point has the
+tangent dp/dU of the p-k equation (:func:`pk_tangent`, implicit differentiation of det F of the
+p-k matrix, the equation of :mod:`wingflutter.numerics.pk_equation`); the crossing is an onset
+where :math:`d\\sigma/dU > 0`. The first flutter speed is the lowest onset in
+[U_min, U_max]: a hump mode (a branch that crosses and re-crosses) counts at its first onset.
+
+**4. The window's ends.** Below the window's lowest speed the branches tend to their still-air
+roots, damped by g (:math:`\\gamma \\to -g`); above its highest, a frequency that falls to zero
+(divergence) leaves :math:`\\gamma \\to 0^-` like :math:`k \\ln k` (Theodorsen's
+:math:`C \\approx 1 + ik(\\ln(k/2) + \\gamma_E)`). A branch still unstable (:math:`\\gamma > 0`) at an
+end of the window whose speed lies inside the envelope therefore has a crossing beyond it: the
+window is extended there by :data:`EXTENSION` lattice points, at most :data:`EXTENSIONS` times,
+and a design whose window still ends unstable is not decided.
+
+**Not decided** (``decided`` False, no speed given): a bracket whose Newton iteration did not
+converge, or a crossing with :math:`|d\\sigma/dU| \\le` :data:`TANGENT` :math:`|dp/dU|` (a branch
+touching zero: its direction is round-off), at or below the first onset; or a window that still
+ends unstable.
+
+**At rest** (U -> 0+, k -> infinity) the p-k roots are the still-air modes of
+:math:`(P_0, K_c)`, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}`; :func:`rest_roots` gives them with
+their p-k tangents at a small speed, for the p-k method's rule of instability from rest
+(:func:`~wingflutter.flutter.detection.growing_at_rest`, applied by the caller).
+
+Every function takes arrays with a leading axis of designs; no Python loop runs over designs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.aero.theodorsen_function import theodorsen, theodorsen_derivative
+from wingflutter.core.tolerances import EPS
+
+# Lattice points per decade of k. A sign change of gamma is seen where the branch crosses once
+# between two points; 16 (steps of 15 % in k, so about 15 % in U) is the coarsest with which no
+# crossing of 100,000 random designs was missed against 128 per decade (see the tests).
+POINTS_PER_DECADE = 8
+# The window's span: K_LOW times the lowest still-air frequency times b / U_max up to K_HIGH times
+# the highest times b / U_low, with U_low = max(U_min, LOW_SPEED U_max): the k method's grid.
+K_LOW = 0.1
+K_HIGH = 3.0
+LOW_SPEED = 1e-3
+# Lattice points of one extension of a window whose end is still unstable (three decades), and
+# the number of extensions: from LOW_SPEED U_max they reach below 1e-7 U_max, the p-k method's
+# first speed (flutter.pk.ZERO_SPEED), and downwards k / 10^6, the k method's floor.
+EXTENSION = 3 * POINTS_PER_DECADE
+EXTENSIONS = 2
+# Newton steps of the polish; from a bracket of one lattice step Newton converges in 4 to 6,
+# and bisection needs about 20 to reach STOP from it, so reaching this limit means no root.
+NEWTON_LIMIT = 40
+# Newton stops when the step in ln k is below 8 sqrt(eps): the error after that step is of order
+# its square, round-off (the rule of flutter.pk.flutter_point).
+STOP = 8.0 * math.sqrt(EPS)
+# A crossing whose rate |d sigma / dU| is below this fraction of |dp/dU| touches zero rather than
+# crossing: 64 sqrt(eps), the p-k method's instability threshold (core.tolerances.unstable), above
+# the round-off of a rate computed near a double root.
+TANGENT = 2.0**-20
+# A dip of |R| on the lattice is scanned again on a lattice REFINE times finer, whose dips are
+# scanned again, REFINE_LEVELS times: down to steps of 15 % / 8^3, 0.03 % of U, finer than any
+# speed grid of the p-k method. Dips are rare (one design in 400 of the tests' random designs).
+REFINE = 8
+REFINE_LEVELS = 3
+# Designs per row chunk of the scan: its four (designs x window) arrays of 90 points then hold
+# about 0.7 MB together, inside the processor's cache, where a whole block's would not be.
+SCAN_ROWS = 1024
+# Speeds of a bracket's ends may lie this factor outside the envelope and still bracket a crossing
+# inside it: U varies by less within one lattice step (10^(1/16) in k) on any branch.
+SPEED_SLACK = 2.0
+
+PAIRS = tuple((m, n) for m in range(4) for n in range(m, 4))
+
+
+@dataclass(frozen=True)
+class SectionArrays:
+    """The matrices of N typical sections with Theodorsen aerodynamics (leading axis: designs).
+
+    Attributes
+    ----------
+    mass, stiffness : ndarray (N, 2, 2)
+        Structural M and K [SI per coordinate].
+    structural_damping : ndarray (N,)
+        g [-]: the complex stiffness K(1 + ig).
+    aero : tuple of four ndarray (N, 2, 2)
+        :math:`(Q_m, Q_r, Q_{cr}, Q_{cs})` of :func:`~wingflutter.aero.theodorsen.section_aero_terms`.
+    density, semichord : ndarray (N,)
+        rho [kg/m^3] and b [m].
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    structural_damping: np.ndarray
+    aero: tuple
+    density: np.ndarray
+    semichord: np.ndarray
+
+    def take(self, index) -> "SectionArrays":
+        """The designs ``index`` (an integer array)."""
+        return SectionArrays(self.mass[index], self.stiffness[index], self.structural_damping[index],
+                             tuple(q[index] for q in self.aero), self.density[index], self.semichord[index])
+
+    @property
+    def size(self) -> int:
+        return self.structural_damping.shape[0]
+
+
+@dataclass(frozen=True)
+class HarmonicFlutter:
+    """The first flutter onset of every design (arrays of shape (N,)).
+
+    Attributes
+    ----------
+    speed : ndarray
+        U_F [m/s], the lowest speed in the envelope where a p-k root crosses to growth; NaN where
+        there is none or the design is not decided.
+    frequency : ndarray
+        omega_F [rad/s] (NaN likewise).
+    reduced_frequency : ndarray
+        k_F = omega_F b / U_F [-] (NaN likewise).
+    decided : ndarray of bool
+        False where the batch cannot tell (module docstring); its speed is then NaN.
+    """
+
+    speed: np.ndarray
+    frequency: np.ndarray
+    reduced_frequency: np.ndarray
+    decided: np.ndarray
+
+
+def mixed_determinant(x, y):
+    """The mixed determinant x11 y22 + x22 y11 - x12 y21 - x21 y12 of (..., 2, 2) arrays (2 det x = mixed_determinant(x, x))."""
+    return x[..., 0, 0] * y[..., 1, 1] + x[..., 1, 1] * y[..., 0, 0] - x[..., 0, 1] * y[..., 1, 0] - x[..., 1, 0] * y[..., 0, 1]
+
+
+def coefficients(sections: SectionArrays) -> tuple[np.ndarray, np.ndarray]:
+    """(t, d) of shapes (N, 4) and (N, 10): T = sum t_m w_m and D = sum d_mn w_m w_n (module docstring), w_0 = 1."""
+    half = (0.5 * sections.density * sections.semichord**2)[:, None, None]
+    q_m, q_r, q_cr, q_cs = sections.aero
+    p = (sections.mass - half * q_m, half * q_r, half * q_cr, half * q_cs)
+    k = sections.stiffness
+    det_k = 0.5 * mixed_determinant(k, k)
+    t = np.stack([mixed_determinant(pm, k) for pm in p], axis=1) / det_k[:, None]
+    d = np.stack([mixed_determinant(p[m], p[n]) * (0.5 if m == n else 1.0) for m, n in PAIRS], axis=1) / det_k[:, None]
+    return t, d
+
+
+def _monomials(k, c):
+    """The w's (4, ...) and their products (10, ...) at reduced frequencies k with C = C(k)."""
+    u = 1.0 / k
+    w = (np.ones_like(c), 1j * u, 1j * u * c, u * u * c)
+    return np.stack(w), np.stack([w[m] * w[n] for m, n in PAIRS])
+
+
+def _roots(t_val, d_val):
+    """The two roots of Y^2 - T Y + D = 0, the larger first, without cancellation."""
+    half = 0.5 * t_val
+    s = np.sqrt(half * half - d_val)
+    s = np.where(half.real * s.real + half.imag * s.imag < 0.0, -s, s)
+    big = half + s
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return big, d_val / big
+
+
+def _resultant(t_re, t_im, d_re, d_im):
+    """R = (Im D)^2 - Im D Im T Re T + Re D (Im T)^2 = -Im Y_1 Im Y_2 |Y_1 - conj(Y_2)|^2 (module docstring)."""
+    return d_im * (d_im - t_im * t_re) + d_re * t_im * t_im
+
+
+def still_air(t, d):
+    """lambda (N, 2), the eigenvalues of (P_0, K) in s^2, largest (lowest frequency) first."""
+    big, small = _roots(t[:, 0].astype(complex), d[:, 0].astype(complex))
+    return np.stack([big.real, small.real], axis=1)
+
+
+@dataclass(frozen=True)
+class _Brackets:
+    """Sign changes of R found by a scan: per bracket its design, and ln k and R at its two ends."""
+
+    design: np.ndarray
+    x: np.ndarray
+    r: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Ends:
+    """Per scanned design: is a root still unstable at the window's top k (lowest U) or bottom k (highest U)."""
+
+    top: np.ndarray
+    bottom: np.ndarray
+
+
+def _lattice(j):
+    return 10.0 ** (np.asarray(j, dtype=float) / POINTS_PER_DECADE)
+
+
+def _rotated(t, d, g):
+    """Coefficient rows whose products with [Re w; Im w] give Re and Im of T (1 - ig) and D (1 - ig)^2."""
+    gg = g[:, None]
+    d1, d2 = (1.0 - gg * gg) * d, 2.0 * gg * d
+    return (np.hstack([t, gg * t]), np.hstack([-gg * t, t]), np.hstack([d1, d2]), np.hstack([-d2, d1]))
+
+
+def _scan(t, d, g, b, lo, hi, start, length: int):
+    """Brackets of every design on lattice points ``start .. start + length - 1`` (start: (N,) int, non-decreasing)."""
+    n = start.size
+    first = int(start[0])
+    columns = _lattice(np.arange(first, int(start[-1]) + length))
+    w, ww = _monomials(columns, theodorsen(columns))
+    basis = (np.vstack([w.real, w.imag]),) * 2 + (np.vstack([ww.real, ww.imag]),) * 2
+    coefs = _rotated(t, d, g)
+    parts = [np.empty((SCAN_ROWS, length)) for _ in range(4)]
+    ends = np.empty((4, 2, n))
+    found, dips = [], []
+    cuts = np.union1d(np.flatnonzero(np.diff(start)) + 1, np.arange(0, n, SCAN_ROWS))
+    for r0 in range(0, n, SCAN_ROWS):
+        r1 = min(r0 + SCAN_ROWS, n)
+        edges = np.concatenate([cuts[(cuts >= r0) & (cuts < r1)], [r1]])
+        for e0, e1 in zip(edges[:-1], edges[1:]):
+            # One matrix product per window start (a lattice position, not a design).
+            j = int(start[e0]) - first
+            for out, coef, base in zip(parts, coefs, basis):
+                np.matmul(coef[e0:e1], base[:, j:j + length], out=out[e0 - r0:e1 - r0])
+        rows = r1 - r0
+        t_re, t_im, d_re, d_im = (x[:rows] for x in parts)
+        r = _resultant(t_re, t_im, d_re, d_im)
+        i_row, i_point = _changes(r)
+        found.append((i_row + r0, start[i_row + r0] + i_point, r[i_row, i_point], r[i_row, i_point + 1]))
+        i_row, i_point = _dips(r)
+        dips.append((i_row + r0, start[i_row + r0] + i_point + 1))
+        for slot, x in enumerate((t_re, t_im, d_re, d_im)):
+            ends[slot, :, r0:r1] = x[:, [length - 1, 0]].T
+    i_design, j_point, r_a, r_b = (np.concatenate(f) for f in zip(*found))
+    brackets = [_Brackets(design=i_design, x=_log_k(j_point[:, None] + np.arange(2), 1),
+                          r=np.stack([r_a, r_b], axis=1))]
+    brackets += _refine_dips(t, d, g, *(np.concatenate(f) for f in zip(*dips)))
+    unstable = []
+    for end, col, speed_test in ((0, length - 1, lambda u: u > lo[:, None]), (1, 0, lambda u: u < hi[:, None])):
+        t_re, t_im, d_re, d_im = ends[:, end]
+        y = np.stack(_roots(t_re + 1j * t_im, d_re + 1j * d_im), axis=1)
+        u = 1.0 / _lattice(start + col)
+        with np.errstate(invalid="ignore"):
+            speed = (b * u)[:, None] * np.sqrt((1.0 + g[:, None] ** 2) / y.real)
+            unstable.append(np.any((y.real > 0.0) & (y.imag > 0.0) & speed_test(speed), axis=1))
+    merged = _Brackets(*(np.concatenate([getattr(x, f) for x in brackets]) for f in ("design", "x", "r")))
+    return merged, _Ends(top=unstable[0], bottom=unstable[1])
+
+
+def _log_k(j, fineness: int):
+    """ln k of lattice points j of the lattice ``fineness`` times finer than the scan's."""
+    return (math.log(10.0) / (POINTS_PER_DECADE * fineness)) * np.asarray(j, dtype=float)
+
+
+def _changes(r):
+    """(row, point) of every sign change of R between points ``point`` and ``point + 1``."""
+    up = r > 0.0
+    return np.nonzero(up[:, 1:] != up[:, :-1])
+
+
+def _dips(r):
+    """(row, point) such that |R| has a strict local minimum at ``point + 1`` without a sign change about it."""
+    up = r > 0.0
+    mag = np.abs(r)
+    mid = mag[:, 1:-1]
+    return np.nonzero((up[:, :-2] == up[:, 1:-1]) & (up[:, 1:-1] == up[:, 2:]) & (mid < mag[:, :-2]) & (mid < mag[:, 2:]))
+
+
+def _refine_dips(t, d, g, design, point):
+    """Brackets inside the two lattice steps about every dip of |R| (:func:`_dips`), on ever finer lattices.
+
+    A branch whose artificial damping rises to zero and falls back within one lattice step (a
+    narrow hump) leaves no sign change on the lattice but a local minimum of |R| next to it; the
+    two steps about it are scanned on a lattice :data:`REFINE` times finer, whose own dips are
+    refined again, :data:`REFINE_LEVELS` times.
+    """
+    out = []
+    fineness = 1
+    for _ in range(REFINE_LEVELS):
+        if design.size == 0:
+            break
+        fineness *= REFINE
+        j = (point[:, None] - 1) * REFINE + np.arange(2 * REFINE + 1)
+        x = _log_k(j, fineness)
+        rows = np.repeat(design, j.shape[1])
+        t_val, d_val = _values(t[rows], d[rows], g[rows], x.ravel())
+        r = _resultant(t_val.real, t_val.imag, d_val.real, d_val.imag).reshape(j.shape)
+        i_row, i_point = _changes(r)
+        out.append(_Brackets(design=design[i_row], x=np.stack([x[i_row, i_point], x[i_row, i_point + 1]], axis=1),
+                             r=np.stack([r[i_row, i_point], r[i_row, i_point + 1]], axis=1)))
+        i_row, i_point = _dips(r)
+        design, point = design[i_row], j[i_row, i_point + 1]
+    return out
+
+
+def _grouped(t, d, u):
+    """T = T_0 + C T_1 and D = D_0 + C D_1 + C^2 D_2 of :func:`coefficients`, each T_i, D_i a polynomial in u = 1/k.
+
+    Returns the five polynomials and their derivatives d/d(ln k) = -u d/du, each (B,) complex:
+    the products of the w's of :func:`_monomials`, grouped by powers of C.
+    """
+    u2 = u * u
+    u3 = u2 * u
+    u4 = u2 * u2
+    t0 = t[:, 0] + 1j * t[:, 1] * u
+    t1 = t[:, 3] * u2 + 1j * t[:, 2] * u
+    d0 = d[:, 0] - d[:, 4] * u2 + 1j * d[:, 1] * u
+    d1 = (d[:, 3] - d[:, 5]) * u2 + 1j * (d[:, 2] * u + d[:, 6] * u3)
+    d2 = d[:, 9] * u4 - d[:, 7] * u2 + 1j * d[:, 8] * u3
+    t0x = -1j * t[:, 1] * u
+    t1x = -2.0 * t[:, 3] * u2 - 1j * t[:, 2] * u
+    d0x = 2.0 * d[:, 4] * u2 - 1j * d[:, 1] * u
+    d1x = -2.0 * (d[:, 3] - d[:, 5]) * u2 - 1j * (d[:, 2] * u + 3.0 * d[:, 6] * u3)
+    d2x = 2.0 * d[:, 7] * u2 - 4.0 * d[:, 9] * u4 - 3j * d[:, 8] * u3
+    return (t0, t1, d0, d1, d2), (t0x, t1x, d0x, d1x, d2x)
+
+
+def _values(t, d, g, x, rates: bool = False):
+    """T (1 - ig) and D (1 - ig)^2 at ln k = x (B,), complex, and with ``rates`` their d/d ln k."""
+    k = np.exp(x)
+    c = theodorsen(k)
+    (t0, t1, d0, d1, d2), (t0x, t1x, d0x, d1x, d2x) = _grouped(t, d, 1.0 / k)
+    rot = 1.0 - 1j * g
+    rot2 = rot * rot
+    t_val = (t0 + c * t1) * rot
+    d_val = (d0 + c * (d1 + c * d2)) * rot2
+    if not rates:
+        return t_val, d_val
+    cx = k * theodorsen_derivative(k, c)
+    t_x = (t0x + cx * t1 + c * t1x) * rot
+    d_x = (d0x + cx * (d1 + 2.0 * c * d2) + c * (d1x + c * d2x)) * rot2
+    return t_val, d_val, t_x, d_x
+
+
+def _evaluate(t, d, g, x):
+    """At ln k = x (B,): the two roots Y (2, B) of the rotated quadratic, dY/d ln k, and P = Im Y_1 Im Y_2 with dP/d ln k."""
+    t_val, d_val, t_x, d_x = _values(t, d, g, x, rates=True)
+    y = np.stack(_roots(t_val, d_val))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y_x = (t_x * y - d_x) / (2.0 * y - t_val)
+    product = y[0].imag * y[1].imag
+    rate = y_x[0].imag * y[1].imag + y[0].imag * y_x[1].imag
+    return y, y_x, product, rate
+
+
+def _polish(t, d, g, brackets: _Brackets):
+    """Newton in ln k on P = Im Y_1 Im Y_2, kept in the bracket by bisection: (ln k, Y of the real root, converged).
+
+    :math:`R = -P\\,|Y_1 - \\bar Y_2|^2` (:func:`_resultant`) also vanishes, without changing sign,
+    where :math:`Y_1 = \\bar Y_2`; Newton on R could settle there, Newton on P cannot. P has the
+    opposite sign of R, so the bracket's signs carry over.
+    """
+    xa, xb = brackets.x[:, 0].copy(), brackets.x[:, 1].copy()
+    ra, rb = brackets.r[:, 0], brackets.r[:, 1]
+    negative_a = ra > 0.0
+    # Regula falsi in ln k to start (R changes sign, so the point lies inside the bracket).
+    with np.errstate(invalid="ignore", over="ignore"):
+        x = xa + (xb - xa) * ra / (ra - rb)
+    x = np.where(np.isfinite(x), x, 0.5 * (xa + xb))
+    y = np.full((2,) + x.shape, complex(np.nan, np.nan))
+    converged = np.zeros(x.shape, bool)
+    stalled = np.zeros(x.shape, bool)
+    for _ in range(NEWTON_LIMIT):
+        a = np.flatnonzero(~(converged | stalled))
+        if a.size == 0:
+            break
+        ya, yx, product, rate = _evaluate(t[a], d[a], g[a], x[a])
+        same = (product < 0.0) == negative_a[a]
+        xa[a] = np.where(same, x[a], xa[a])
+        xb[a] = np.where(same, xb[a], x[a])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            new = x[a] - product / rate
+        lo, hi = np.fmin(xa[a], xb[a]), np.fmax(xa[a], xb[a])
+        # A last step below STOP is taken even where round-off puts it just past the bracket.
+        final = np.isfinite(new) & (np.abs(new - x[a]) <= STOP)
+        newton = final | (np.isfinite(new) & (new > lo) & (new < hi))
+        new = np.where(newton, new, 0.5 * (lo + hi))
+        y[:, a] = ya + yx * (new - x[a])
+        x[a] = new
+        converged[a] = final
+        # Newton refused down to a bracket of STOP: a root where P is not simple (tangency).
+        stalled[a] = ~final & (hi - lo <= STOP)
+    done = converged
+    # The real root is the one nearer the real axis in angle.
+    with np.errstate(invalid="ignore"):
+        first = np.abs(y[0].imag) * np.abs(y[1]) <= np.abs(y[1].imag) * np.abs(y[0])
+    return x, np.where(first, y[0].real, y[1].real), done
+
+
+def _mixed_derivatives(f, *df):
+    return tuple(mixed_determinant(f, x) for x in df)
+
+
+def pk_tangent(sections: SectionArrays, p, speed):
+    """dp/dU [1/m] of the p-k root p [1/s] (omega > 0) at U [m/s], one per design of ``sections``.
+
+    Implicit differentiation of det F = 0 for the p-k matrix of :mod:`wingflutter.numerics.pk_equation`,
+    :math:`F = p^2 M + p D_{eff} + K(1 + ig) - \\tfrac12\\rho U^2 Q_R(k)`,
+    :math:`D_{eff} = -\\tfrac12\\rho U b Q_I(k)/k`, k = omega b / U, in the two real unknowns
+    (sigma, omega); dC/dk exact.
+    """
+    b, rho = sections.semichord, sections.density
+    p = np.asarray(p, complex)
+    speed = np.asarray(speed, float)
+    k = p.imag * b / speed
+    c = theodorsen(k)
+    dc = theodorsen_derivative(k, c)
+    q_m, q_r, q_cr, q_cs = sections.aero
+    e = (slice(None), None, None)
+    cf, cg, dcf, dcg = c.real[e], c.imag[e], dc.real[e], dc.imag[e]
+    kk, u, pp, bb, rr = k[e], speed[e], p[e], b[e], rho[e]
+    q_real = -kk * kk * q_m - kk * cg * q_cr + cf * q_cs
+    q_imag_k = q_r + cf * q_cr + (cg / kk) * q_cs
+    dq_real = -2.0 * kk * q_m - (cg + kk * dcg) * q_cr + dcf * q_cs
+    dq_imag_k = dcf * q_cr + (dcg / kk - cg / (kk * kk)) * q_cs
+    cd, ck = 0.5 * rr * bb * u, 0.5 * rr * u * u
+    d_eff = -cd * q_imag_k
+    stiffness = sections.stiffness * (1.0 + 1j * sections.structural_damping[e])
+    f = pp * pp * sections.mass + pp * d_eff + stiffness - ck * q_real
+    f_k = -pp * cd * dq_imag_k - ck * dq_real
+    f_sigma = 2.0 * pp * sections.mass + d_eff
+    f_omega = 1j * f_sigma + (bb / u) * f_k
+    f_speed = -pp * (0.5 * rr * bb) * q_imag_k - rr * u * q_real - (kk / u) * f_k
+    r_s, r_w, r_u = _mixed_derivatives(f, f_sigma, f_omega, f_speed)
+    a, bw, cs, dw = r_s.real, r_w.real, r_s.imag, r_w.imag
+    with np.errstate(divide="ignore", invalid="ignore"):
+        det = a * dw - bw * cs
+        return (-(dw * r_u.real - bw * r_u.imag) + 1j * (cs * r_u.real - a * r_u.imag)) / det
+
+
+def still_air_roots(sections: SectionArrays) -> np.ndarray:
+    """The p-k roots at U = 0, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}` (N, 2) [1/s], lowest frequency first."""
+    t, d = coefficients(sections)
+    return 1j * np.sqrt((1.0 + 1j * sections.structural_damping[:, None]) / still_air(t, d))
+
+
+def rest_roots(sections: SectionArrays, rest_speed):
+    """The p-k roots at rest and their tangents: (roots (N, 2) [1/s], slopes (N, 2) [1/m]), lowest frequency first.
+
+    The still-air roots (:func:`still_air_roots`) carried to ``rest_speed`` [m/s] (N,) along their
+    tangent there (:func:`pk_tangent`), as the p-k continuation starts.
+    """
+    p0 = still_air_roots(sections)
+    speed = np.broadcast_to(np.asarray(rest_speed, float), (sections.size,))
+    slopes = np.stack([pk_tangent(sections, p0[:, j], speed) for j in range(2)], axis=1)
+    return p0 + speed[:, None] * slopes, slopes
+
+
+def _windows(t, d, b, lo, hi):
+    """First lattice point and the common length of every design's window (module docstring, step 1)."""
+    omega = 1.0 / np.sqrt(still_air(t, d))
+    low = np.maximum(lo, LOW_SPEED * hi)
+    j_lo = np.floor(POINTS_PER_DECADE * np.log10(K_LOW * omega[:, 0] * b / hi)).astype(np.int64)
+    j_hi = np.ceil(POINTS_PER_DECADE * np.log10(K_HIGH * omega[:, 1] * b / low)).astype(np.int64)
+    return j_lo, int(np.max(j_hi - j_lo)) + 1
+
+
+def harmonic_flutter(sections: SectionArrays, speed_min, speed_max) -> HarmonicFlutter:
+    """The first flutter onset of every design in [speed_min, speed_max] [m/s] (module docstring).
+
+    Parameters
+    ----------
+    sections : SectionArrays
+        N designs, each with K positive definite and M positive definite (validated by the caller).
+    speed_min, speed_max : array_like
+        The envelope [m/s] per design (broadcast to (N,)).
+
+    Returns
+    -------
+    HarmonicFlutter
+    """
+    n = sections.size
+    lo = np.broadcast_to(np.asarray(speed_min, float), (n,)).copy()
+    hi = np.broadcast_to(np.asarray(speed_max, float), (n,)).copy()
+    t, d = coefficients(sections)
+    start, length = _windows(t, d, sections.semichord, lo, hi)
+    # Designs sorted by window start: those sharing one are contiguous, one matrix product each.
+    order = np.argsort(start, kind="stable")
+    onset = _harmonic_flutter(sections.take(order), t[order], d[order], lo[order], hi[order], start[order], length)
+    back = np.empty_like(order)
+    back[order] = np.arange(n)
+    return HarmonicFlutter(*(getattr(onset, f)[back] for f in ("speed", "frequency", "reduced_frequency", "decided")))
+
+
+def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int) -> HarmonicFlutter:
+    """:func:`harmonic_flutter` of designs sorted by their window ``start``."""
+    n = sections.size
+    g, b = sections.structural_damping, sections.semichord
+    found = []
+    brackets, ends = _scan(t, d, g, b, lo, hi, start, length)
+    found.append(brackets)
+    top, bottom = ends.top, ends.bottom
+    top_at, bottom_at = start + length - 1, start.copy()
+    for _ in range(EXTENSIONS):
+        for which in ("top", "bottom"):
+            rows = np.flatnonzero(top if which == "top" else bottom)
+            if rows.size == 0:
+                continue
+            begin = top_at[rows] if which == "top" else bottom_at[rows] - EXTENSION + 1
+            more, more_ends = _scan(t[rows], d[rows], g[rows], b[rows], lo[rows], hi[rows], begin, EXTENSION)
+            found.append(_Brackets(rows[more.design], more.x, more.r))
+            if which == "top":
+                top = np.zeros(n, bool)
+                top[rows] = more_ends.top
+                top_at[rows] = begin + EXTENSION - 1
+            else:
+                bottom = np.zeros(n, bool)
+                bottom[rows] = more_ends.bottom
+                bottom_at[rows] = begin
+    brackets = _Brackets(*(np.concatenate([getattr(f, name) for f in found]) for name in
+                           ("design", "x", "r")))
+    return _first_onsets(sections, t, d, brackets, lo, hi, ~(top | bottom))
+
+
+def _first_onsets(sections: SectionArrays, t, d, brackets: _Brackets, lo, hi, covered) -> HarmonicFlutter:
+    """Polish every bracket, read its direction, and keep each design's lowest onset in [lo, hi]."""
+    n = sections.size
+    i = brackets.design
+    g, b = sections.structural_damping, sections.semichord
+    x, y, converged = _polish(t[i], d[i], g[i], brackets)
+    k = np.exp(x)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        # A crossing of the negative real axis (y < 0) has no real frequency: not a flutter point.
+        real = y > 0.0
+        omega = np.sqrt((1.0 + g[i] ** 2) / np.where(real, y, np.nan))
+        speed = omega * b[i] / k
+    real &= np.isfinite(speed) & (speed > 0.0)
+    slope = np.full(speed.shape, complex(np.nan, np.nan))
+    slope[real] = pk_tangent(sections.take(i[real]), 1j * omega[real], speed[real])
+    rate = slope.real
+    with np.errstate(invalid="ignore"):
+        clear = np.abs(rate) > TANGENT * np.abs(slope)
+    good = converged & (~real | (np.isfinite(speed) & np.isfinite(rate)))
+    inside = good & real & (speed >= lo[i]) & (speed <= hi[i])
+    onset = inside & clear & (rate > 0.0)
+    best = np.full(n, np.inf)
+    np.minimum.at(best, i[onset], speed[onset])
+    # A bracket not solved may hide a crossing at any speed; one solved but touching zero lies at its
+    # own speed: either at or below the first onset leaves the design open.
+    doubt = np.where(good, speed, -np.inf)
+    open_ = ~good | (inside & ~clear)
+    undecided = np.zeros(n, bool)
+    undecided[i[open_ & (doubt <= best[i])]] = True
+    undecided |= ~covered
+    pick = np.flatnonzero(onset & (speed == best[i]))
+    out_speed, out_omega, out_k = (np.full(n, np.nan) for _ in range(3))
+    out_speed[i[pick]], out_omega[i[pick]], out_k[i[pick]] = speed[pick], omega[pick], k[pick]
+    for arr in (out_speed, out_omega, out_k):
+        arr[undecided] = np.nan
+    return HarmonicFlutter(speed=out_speed, frequency=out_omega, reduced_frequency=out_k, decided=~undecided)
+
+
+__all__ = ["HarmonicFlutter", "SectionArrays", "coefficients", "mixed_determinant", "harmonic_flutter", "pk_tangent", "rest_roots", "still_air_roots"]
