@@ -171,13 +171,13 @@ def theodorsen(k):
 def theodorsen_derivative(k, c=None):
     """dC/dk [-] of Theodorsen's function, from C(k) itself.
 
-    With :math:`\rho = iH_0/H_1`, :math:`C = 1/(1 + \rho)` and the recurrences
-    :math:`H_0' = -H_1`, :math:`H_1' = H_0 - H_1/k` (DLMF 10.6.2), :math:`\rho' = -i + i\rho^2 + \rho/k`,
+    With :math:`\\rho = iH_0/H_1`, :math:`C = 1/(1 + \\rho)` and the recurrences
+    :math:`H_0' = -H_1`, :math:`H_1' = H_0 - H_1/k` (DLMF 10.6.2), :math:`\\rho' = -i + i\\rho^2 + \\rho/k`,
     so that
 
     .. math::
 
-        \frac{dC}{dk} = -\rho' C^2 = i(2C - 1) - \frac{C(1 - C)}{k}.
+        \\frac{dC}{dk} = -\\rho' C^2 = i(2C - 1) - \\frac{C(1 - C)}{k}.
 
     Parameters
     ----------

@@ -41,10 +41,10 @@ from wingflutter.numerics.harmonic_batch import (SectionArrays, harmonic_flutter
 from wingflutter.numerics.hurwitz import quadratic_roots
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
-# Designs per block: the scan holds about 30 complex arrays of (designs x window points), some
-# 90 points, so 4096 designs keep a block's temporaries near 100 MB while numpy's per-call
-# overhead stays small beside the arithmetic (benchmarks/bench_theodorsen_batch.py).
-BLOCK = 4096
+# Designs per block: the scan runs in chunks of harmonic_batch.SCAN_ROWS designs, so a block's
+# memory is that of its brackets (a few MB); 16384, as the steady batch, keeps numpy's per-call
+# overhead small beside the arithmetic (benchmarks/bench_theodorsen_batch.py).
+BLOCK = 16384
 # A still-air root damped by more than this many times the p-k method's neutral band
 # (core.tolerances.unstable |p|_max) cannot grow at rest: at the p-k method's first speed,
 # ZERO_SPEED U_max, its aerodynamic growth is a fraction ZERO_SPEED U_max |dp/dU| / |p| of order
@@ -156,7 +156,7 @@ def _unstable_from_rest(sections: SectionArrays, lo, hi):
 
     Only an envelope from ``speed_min = 0`` can be, and only a design with a still-air root within
     :data:`REST_MARGIN` times the p-k method's neutral band of the axis (a damped root lies
-    :math:`g\omega/2` below it) is solved for its tangent; the others cannot grow at rest.
+    :math:`g\\omega/2` below it) is solved for its tangent; the others cannot grow at rest.
     """
     omega = np.full(lo.shape, np.nan)
     p0 = still_air_roots(sections)

@@ -28,20 +28,34 @@ in the w's: 4 + 10 real coefficients per design (:func:`coefficients`) are all a
 contributes, and the w's depend on k alone. The damped roots are :math:`Z = Z_0/(1 + ig)`, and
 the k method's artificial damping of a branch is :math:`\\gamma = \\operatorname{Im} Z / \\operatorname{Re} Z`.
 
-**1. Bracket.** Every design scans a window of a logarithmic lattice of k common to all designs,
-:math:`k_j = 10^{j/\\text{POINTS\\_PER\\_DECADE}}`, so that C(k) is evaluated once per lattice point
-for the whole batch and T, D of every design at every point are two matrix products (designs that
-share a window start are one product). The window spans the k method's starting grid
-(:meth:`~wingflutter.flutter.k_method.KMethod.k_grid`): from :data:`K_LOW` times the lowest
-still-air frequency times b / U_max to :data:`K_HIGH` times the highest times b / U_low,
-:math:`U_{low} = \\max(U_{min},` :data:`LOW_SPEED` :math:`U_{max})`. The two roots Z_0 at each point
-are labelled by continuity (nearest neighbours from point to point), and each sign change of
-:math:`\\gamma` of a branch with a real frequency (Re Z > 0) at both ends is a bracket.
+**1. Bracket, without labelling the branches.** With :math:`Y = Z_0(1 - ig) = (1 + g^2) Z`, the
+roots of :math:`Y^2 - T(1 - ig)Y + D(1 - ig)^2` are real exactly where a branch has zero artificial
+damping, and for any quadratic with roots :math:`Y_1, Y_2`, :math:`T = Y_1 + Y_2`, :math:`D = Y_1 Y_2`,
 
-**2. Polish.** Newton in ln k on :math:`\\gamma(k)` of the bracketed branch (the root of the
-quadratic nearest the branch's last value), with dC/dk exact
-(:func:`~wingflutter.aero.theodorsen_function.theodorsen_derivative`), kept inside the bracket
-by bisection; then :math:`\\omega = (\\operatorname{Re} Z)^{-1/2}`, U = omega b / k.
+.. math::
+
+    R = (\\operatorname{Im} D)^2 - \\operatorname{Im} D \\operatorname{Im} T \\operatorname{Re} T
+        + \\operatorname{Re} D (\\operatorname{Im} T)^2
+      = -\\operatorname{Im} Y_1 \\operatorname{Im} Y_2\\, |Y_1 - \\bar Y_2|^2,
+
+so R changes sign exactly where one root crosses the real axis: a flutter point where it crosses
+the positive axis (:math:`\\omega^2 = (1 + g^2)/Y > 0`), none where it crosses the negative one.
+R needs no square root and no branch tracking. Every design scans a window of a logarithmic lattice
+of k common to all designs, :math:`k_j = 10^{j/\\text{POINTS\\_PER\\_DECADE}}`, so that C(k) is
+evaluated once per lattice point for the whole batch and T, D of every design at every point are
+four real matrix products (designs that share a window start are one product each). The window
+spans the k method's starting grid (:meth:`~wingflutter.flutter.k_method.KMethod.k_grid`): from
+:data:`K_LOW` times the lowest still-air frequency times b / U_max to :data:`K_HIGH` times the
+highest times b / U_low, :math:`U_{low} = \\max(U_{min},` :data:`LOW_SPEED` :math:`U_{max})`. Each sign
+change of R is a bracket. A branch whose damping rises to zero and falls back within one lattice
+step (a narrow hump) changes no sign on the lattice but leaves a local minimum of |R| beside it:
+the steps about every such dip are scanned again on finer lattices (:func:`_refine_dips`).
+
+**2. Polish.** Newton in ln k on :math:`P = \\operatorname{Im} Y_1 \\operatorname{Im} Y_2`
+(:math:`R = -P\\,|Y_1 - \\bar Y_2|^2`: the same sign, without R's double zeros where
+:math:`Y_1 = \\bar Y_2`), with dC/dk exact
+(:func:`~wingflutter.aero.theodorsen_function.theodorsen_derivative`), kept inside the bracket by
+bisection; then :math:`\\omega = \\sqrt{(1 + g^2)/Y}` of the real root and U = omega b / k.
 
 **3. Direction, as the p-k method reads it.** The p-k root through the flutter point has the
 tangent dp/dU of the p-k equation (:func:`pk_tangent`, implicit differentiation of det F of the
@@ -78,11 +92,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter.aero.theodorsen_function import theodorsen, theodorsen_derivative
-from wingflutter.core.tolerances import EPS
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS
 
-# Lattice points per decade of k. A sign change of gamma is seen where the branch crosses once
-# between two points; 16 (steps of 15 % in k, so about 15 % in U) is the coarsest with which no
-# crossing of 100,000 random designs was missed against 128 per decade (see the tests).
+# Lattice points per decade of k (steps of 33 % in k). A crossing is seen where one root crosses
+# the real axis once between two points, and a narrow hump by its dip of |R| (REFINE); with 6 per
+# decade the first onsets of 2 x 100,000 random designs (the tests' ranges, and lift slopes up to
+# 1.6 x 2 pi with small g) equal those of 128 per decade; 8 keeps a margin.
 POINTS_PER_DECADE = 8
 # The window's span: K_LOW times the lowest still-air frequency times b / U_max up to K_HIGH times
 # the highest times b / U_low, with U_low = max(U_min, LOW_SPEED U_max): the k method's grid.
@@ -94,27 +109,28 @@ LOW_SPEED = 1e-3
 # first speed (flutter.pk.ZERO_SPEED), and downwards k / 10^6, the k method's floor.
 EXTENSION = 3 * POINTS_PER_DECADE
 EXTENSIONS = 2
-# Newton steps of the polish; from a bracket of one lattice step Newton converges in 4 to 6,
-# and bisection needs about 20 to reach STOP from it, so reaching this limit means no root.
+# A dip of |R| on the lattice is scanned again on a lattice REFINE times finer, whose dips are
+# scanned again, REFINE_LEVELS times: down to steps of 33 % / 8^3, 0.06 % of U, finer than the
+# p-k method's default speed grid (0.1 m/s). Dips are rare (0.25 % of the tests' random designs).
+REFINE = 8
+REFINE_LEVELS = 3
+# Newton steps of the polish; from a lattice step Newton converges in 4 to 7 steps, and bisection
+# needs about 22 to shrink one to STOP, so reaching this limit means no simple root.
 NEWTON_LIMIT = 40
 # Newton stops when the step in ln k is below 8 sqrt(eps): the error after that step is of order
 # its square, round-off (the rule of flutter.pk.flutter_point).
 STOP = 8.0 * math.sqrt(EPS)
 # A crossing whose rate |d sigma / dU| is below this fraction of |dp/dU| touches zero rather than
-# crossing: 64 sqrt(eps), the p-k method's instability threshold (core.tolerances.unstable), above
-# the round-off of a rate computed near a double root.
-TANGENT = 2.0**-20
-# A dip of |R| on the lattice is scanned again on a lattice REFINE times finer, whose dips are
-# scanned again, REFINE_LEVELS times: down to steps of 15 % / 8^3, 0.03 % of U, finer than any
-# speed grid of the p-k method. Dips are rare (one design in 400 of the tests' random designs).
-REFINE = 8
-REFINE_LEVELS = 3
-# Designs per row chunk of the scan: its four (designs x window) arrays of 90 points then hold
-# about 0.7 MB together, inside the processor's cache, where a whole block's would not be.
+# crossing, and its direction is round-off: the p-k method's instability threshold
+# (core.tolerances.Tolerances.unstable, 64 sqrt(eps)), above the sqrt(eps) split of a double root.
+TANGENT = DEFAULT_TOLERANCES.unstable
+# Largest m n k of one of the scan's matrix products: OpenBLAS runs products up to 2^18 on one
+# thread. Threads only slow these small products (by 2x measured on two busy cores), and the
+# parallelism of a sweep is its worker processes.
+GEMM_SIZE = 2**18
+# Designs per row chunk of the scan: its four (designs x window) arrays of some 40 points then
+# hold about 1.2 MB together, inside the processor's cache, where a whole block's would not.
 SCAN_ROWS = 1024
-# Speeds of a bracket's ends may lie this factor outside the envelope and still bracket a crossing
-# inside it: U varies by less within one lattice step (10^(1/16) in k) on any branch.
-SPEED_SLACK = 2.0
 
 PAIRS = tuple((m, n) for m in range(4) for n in range(m, 4))
 
@@ -214,6 +230,14 @@ def _resultant(t_re, t_im, d_re, d_im):
     return d_im * (d_im - t_im * t_re) + d_re * t_im * t_im
 
 
+def _imaginary_product(t_re, t_im, d_re, d_im, r):
+    """P = Im Y_1 Im Y_2 from T, D and their R, without the roots: R = -P |Y_1 - conj(Y_2)|^2 with
+    :math:`|Y_1 - \\bar Y_2|^2 = (|T^2 - 4D| + \\operatorname{Re}(T^2 - 4D))/2 + (\\operatorname{Im} T)^2`."""
+    sq_re, sq_im = t_re * t_re - t_im * t_im - 4.0 * d_re, 2.0 * t_re * t_im - 4.0 * d_im
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return -r / (0.5 * (np.hypot(sq_re, sq_im) + sq_re) + t_im * t_im)
+
+
 def still_air(t, d):
     """lambda (N, 2), the eigenvalues of (P_0, K) in s^2, largest (lowest frequency) first."""
     big, small = _roots(t[:, 0].astype(complex), d[:, 0].astype(complex))
@@ -222,11 +246,11 @@ def still_air(t, d):
 
 @dataclass(frozen=True)
 class _Brackets:
-    """Sign changes of R found by a scan: per bracket its design, and ln k and R at its two ends."""
+    """Sign changes of R found by a scan: per bracket its design, and ln k and P at its two ends (:func:`_imaginary_product`)."""
 
     design: np.ndarray
     x: np.ndarray
-    r: np.ndarray
+    p: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -264,22 +288,27 @@ def _scan(t, d, g, b, lo, hi, start, length: int):
         r1 = min(r0 + SCAN_ROWS, n)
         edges = np.concatenate([cuts[(cuts >= r0) & (cuts < r1)], [r1]])
         for e0, e1 in zip(edges[:-1], edges[1:]):
-            # One matrix product per window start (a lattice position, not a design).
+            # Matrix products per window start (a lattice position, not a design).
             j = int(start[e0]) - first
             for out, coef, base in zip(parts, coefs, basis):
-                np.matmul(coef[e0:e1], base[:, j:j + length], out=out[e0 - r0:e1 - r0])
+                step = max(1, GEMM_SIZE // (base.shape[0] * length))
+                for m0 in range(e0, e1, step):
+                    m1 = min(m0 + step, e1)
+                    np.matmul(coef[m0:m1], base[:, j:j + length], out=out[m0 - r0:m1 - r0])
         rows = r1 - r0
         t_re, t_im, d_re, d_im = (x[:rows] for x in parts)
         r = _resultant(t_re, t_im, d_re, d_im)
         i_row, i_point = _changes(r)
-        found.append((i_row + r0, start[i_row + r0] + i_point, r[i_row, i_point], r[i_row, i_point + 1]))
+        ends_p = [_imaginary_product(*(x[i_row, i_point + e] for x in (t_re, t_im, d_re, d_im)), r[i_row, i_point + e])
+                  for e in (0, 1)]
+        found.append((i_row + r0, start[i_row + r0] + i_point, *ends_p))
         i_row, i_point = _dips(r)
         dips.append((i_row + r0, start[i_row + r0] + i_point + 1))
         for slot, x in enumerate((t_re, t_im, d_re, d_im)):
             ends[slot, :, r0:r1] = x[:, [length - 1, 0]].T
-    i_design, j_point, r_a, r_b = (np.concatenate(f) for f in zip(*found))
+    i_design, j_point, p_a, p_b = (np.concatenate(f) for f in zip(*found))
     brackets = [_Brackets(design=i_design, x=_log_k(j_point[:, None] + np.arange(2), 1),
-                          r=np.stack([r_a, r_b], axis=1))]
+                          p=np.stack([p_a, p_b], axis=1))]
     brackets += _refine_dips(t, d, g, *(np.concatenate(f) for f in zip(*dips)))
     unstable = []
     for end, col, speed_test in ((0, length - 1, lambda u: u > lo[:, None]), (1, 0, lambda u: u < hi[:, None])):
@@ -289,7 +318,7 @@ def _scan(t, d, g, b, lo, hi, start, length: int):
         with np.errstate(invalid="ignore"):
             speed = (b * u)[:, None] * np.sqrt((1.0 + g[:, None] ** 2) / y.real)
             unstable.append(np.any((y.real > 0.0) & (y.imag > 0.0) & speed_test(speed), axis=1))
-    merged = _Brackets(*(np.concatenate([getattr(x, f) for x in brackets]) for f in ("design", "x", "r")))
+    merged = _Brackets(*(np.concatenate([getattr(x, f) for x in brackets]) for f in ("design", "x", "p")))
     return merged, _Ends(top=unstable[0], bottom=unstable[1])
 
 
@@ -330,10 +359,12 @@ def _refine_dips(t, d, g, design, point):
         x = _log_k(j, fineness)
         rows = np.repeat(design, j.shape[1])
         t_val, d_val = _values(t[rows], d[rows], g[rows], x.ravel())
-        r = _resultant(t_val.real, t_val.imag, d_val.real, d_val.imag).reshape(j.shape)
+        parts = [v.reshape(j.shape) for v in (t_val.real, t_val.imag, d_val.real, d_val.imag)]
+        r = _resultant(*parts)
         i_row, i_point = _changes(r)
+        ends_p = [_imaginary_product(*(v[i_row, i_point + e] for v in parts), r[i_row, i_point + e]) for e in (0, 1)]
         out.append(_Brackets(design=design[i_row], x=np.stack([x[i_row, i_point], x[i_row, i_point + 1]], axis=1),
-                             r=np.stack([r[i_row, i_point], r[i_row, i_point + 1]], axis=1)))
+                             p=np.stack(ends_p, axis=1)))
         i_row, i_point = _dips(r)
         design, point = design[i_row], j[i_row, i_point + 1]
     return out
@@ -393,15 +424,15 @@ def _polish(t, d, g, brackets: _Brackets):
     """Newton in ln k on P = Im Y_1 Im Y_2, kept in the bracket by bisection: (ln k, Y of the real root, converged).
 
     :math:`R = -P\\,|Y_1 - \\bar Y_2|^2` (:func:`_resultant`) also vanishes, without changing sign,
-    where :math:`Y_1 = \\bar Y_2`; Newton on R could settle there, Newton on P cannot. P has the
-    opposite sign of R, so the bracket's signs carry over.
+    where :math:`Y_1 = \\bar Y_2`; Newton on R could settle there, Newton on P cannot. The start is
+    the regula falsi of P at the bracket's ends.
     """
     xa, xb = brackets.x[:, 0].copy(), brackets.x[:, 1].copy()
-    ra, rb = brackets.r[:, 0], brackets.r[:, 1]
-    negative_a = ra > 0.0
-    # Regula falsi in ln k to start (R changes sign, so the point lies inside the bracket).
+    pa, pb = brackets.p[:, 0], brackets.p[:, 1]
+    negative_a = pa < 0.0
+    # Regula falsi in ln k to start (P changes sign, so the point lies inside the bracket).
     with np.errstate(invalid="ignore", over="ignore"):
-        x = xa + (xb - xa) * ra / (ra - rb)
+        x = xa + (xb - xa) * pa / (pa - pb)
     x = np.where(np.isfinite(x), x, 0.5 * (xa + xb))
     y = np.full((2,) + x.shape, complex(np.nan, np.nan))
     converged = np.zeros(x.shape, bool)
@@ -426,15 +457,10 @@ def _polish(t, d, g, brackets: _Brackets):
         converged[a] = final
         # Newton refused down to a bracket of STOP: a root where P is not simple (tangency).
         stalled[a] = ~final & (hi - lo <= STOP)
-    done = converged
     # The real root is the one nearer the real axis in angle.
     with np.errstate(invalid="ignore"):
         first = np.abs(y[0].imag) * np.abs(y[1]) <= np.abs(y[1].imag) * np.abs(y[0])
-    return x, np.where(first, y[0].real, y[1].real), done
-
-
-def _mixed_derivatives(f, *df):
-    return tuple(mixed_determinant(f, x) for x in df)
+    return x, np.where(first, y[0].real, y[1].real), converged
 
 
 def pk_tangent(sections: SectionArrays, p, speed):
@@ -467,7 +493,7 @@ def pk_tangent(sections: SectionArrays, p, speed):
     f_sigma = 2.0 * pp * sections.mass + d_eff
     f_omega = 1j * f_sigma + (bb / u) * f_k
     f_speed = -pp * (0.5 * rr * bb) * q_imag_k - rr * u * q_real - (kk / u) * f_k
-    r_s, r_w, r_u = _mixed_derivatives(f, f_sigma, f_omega, f_speed)
+    r_s, r_w, r_u = (mixed_determinant(f, x) for x in (f_sigma, f_omega, f_speed))
     a, bw, cs, dw = r_s.real, r_w.real, r_s.imag, r_w.imag
     with np.errstate(divide="ignore", invalid="ignore"):
         det = a * dw - bw * cs
@@ -544,7 +570,7 @@ def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int)
                 continue
             begin = top_at[rows] if which == "top" else bottom_at[rows] - EXTENSION + 1
             more, more_ends = _scan(t[rows], d[rows], g[rows], b[rows], lo[rows], hi[rows], begin, EXTENSION)
-            found.append(_Brackets(rows[more.design], more.x, more.r))
+            found.append(_Brackets(rows[more.design], more.x, more.p))
             if which == "top":
                 top = np.zeros(n, bool)
                 top[rows] = more_ends.top
@@ -554,7 +580,7 @@ def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int)
                 bottom[rows] = more_ends.bottom
                 bottom_at[rows] = begin
     brackets = _Brackets(*(np.concatenate([getattr(f, name) for f in found]) for name in
-                           ("design", "x", "r")))
+                           ("design", "x", "p")))
     return _first_onsets(sections, t, d, brackets, lo, hi, ~(top | bottom))
 
 
@@ -571,13 +597,15 @@ def _first_onsets(sections: SectionArrays, t, d, brackets: _Brackets, lo, hi, co
         omega = np.sqrt((1.0 + g[i] ** 2) / np.where(real, y, np.nan))
         speed = omega * b[i] / k
     real &= np.isfinite(speed) & (speed > 0.0)
+    inside = converged & real & (speed >= lo[i]) & (speed <= hi[i])
+    # Only a crossing inside the envelope needs its direction.
     slope = np.full(speed.shape, complex(np.nan, np.nan))
-    slope[real] = pk_tangent(sections.take(i[real]), 1j * omega[real], speed[real])
+    slope[inside] = pk_tangent(sections.take(i[inside]), 1j * omega[inside], speed[inside])
     rate = slope.real
     with np.errstate(invalid="ignore"):
         clear = np.abs(rate) > TANGENT * np.abs(slope)
-    good = converged & (~real | (np.isfinite(speed) & np.isfinite(rate)))
-    inside = good & real & (speed >= lo[i]) & (speed <= hi[i])
+    good = converged & ~(inside & ~np.isfinite(rate))
+    inside &= good
     onset = inside & clear & (rate > 0.0)
     best = np.full(n, np.inf)
     np.minimum.at(best, i[onset], speed[onset])
@@ -596,4 +624,5 @@ def _first_onsets(sections: SectionArrays, t, d, brackets: _Brackets, lo, hi, co
     return HarmonicFlutter(speed=out_speed, frequency=out_omega, reduced_frequency=out_k, decided=~undecided)
 
 
-__all__ = ["HarmonicFlutter", "SectionArrays", "coefficients", "mixed_determinant", "harmonic_flutter", "pk_tangent", "rest_roots", "still_air_roots"]
+__all__ = ["HarmonicFlutter", "SectionArrays", "coefficients", "harmonic_flutter", "mixed_determinant", "pk_tangent", "rest_roots",
+           "still_air_roots"]

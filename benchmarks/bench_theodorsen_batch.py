@@ -1,0 +1,124 @@
+"""Batched exact flutter of Theodorsen sections (issue 16, item 1), measured side by side in one run.
+
+Random typical sections in the sweep examples' ranges (mass ratio 5-100, r^2 0.1-0.6, a -0.6 to
+0.2, x_alpha 0 to 0.4, sigma 0.2-1.5, g 0 to 0.03; b = 1 m, omega_alpha = 50 rad/s, sea level,
+0-250 m/s), solved
+
+* by :func:`wingflutter.campaign.theodorsen_batch.solve_theodorsen_batch` in one process, and in
+  two worker processes on halves of the designs (the machine's two cores);
+* design by design with ``analyze(section, aero=Theodorsen(), method=PK())`` and ``KMethod()``
+  (1 m/s speed grid) on a sample, whose flutter speeds the batch must equal to 1e-8.
+
+Prints designs per second of each and the ratios. Target: the batch >= 100,000 designs/s on 2 cores.
+
+Run: ``python benchmarks/bench_theodorsen_batch.py [--designs N] [--loop M] [--repeat R]``
+(defaults 200,000, 8 and 3: about a minute).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import multiprocessing
+import os
+import time
+
+import numpy as np
+
+from wingflutter import Flow, SpeedGrid, TypicalSection
+from wingflutter.aero.theodorsen import Theodorsen
+from wingflutter.campaign.theodorsen_batch import solve_theodorsen_batch
+from wingflutter.flutter.analysis import analyze
+from wingflutter.flutter.k_method import KMethod
+from wingflutter.flutter.pk import PK
+
+from _timing import best_of_with_result
+
+B, OMEGA_ALPHA, RHO, SPEED_MAX = 1.0, 50.0, 1.225, 250.0
+
+
+def designs(n: int, seed: int = 2026) -> dict:
+    """Arrays of the batch's inputs for n random designs (mass matrix positive definite)."""
+    rng = np.random.default_rng(seed)
+    mu = np.exp(rng.uniform(math.log(5.0), math.log(100.0), n))
+    r2 = rng.uniform(0.1, 0.6, n)
+    x_a = np.minimum(rng.uniform(0.0, 0.4, n), 0.95 * np.sqrt(r2))
+    sigma = rng.uniform(0.2, 1.5, n)
+    m = mu * math.pi * RHO * B * B
+    i_a = r2 * m * B * B
+    return dict(semichord=np.full(n, B), mass_per_span=m, pitch_inertia=i_a, elastic_axis=rng.uniform(-0.6, 0.2, n),
+                cg_offset=x_a, plunge_stiffness=m * (sigma * OMEGA_ALPHA) ** 2, pitch_stiffness=i_a * OMEGA_ALPHA**2,
+                structural_damping=rng.uniform(0.0, 0.03, n), density=RHO, speed_min=0.0, speed_max=SPEED_MAX)
+
+
+def _part(args):
+    inputs, lo, hi = args
+    part = {k: (v[lo:hi] if isinstance(v, np.ndarray) else v) for k, v in inputs.items()}
+    return solve_theodorsen_batch(**part).flutter_speed
+
+
+def section(inputs: dict, i: int) -> TypicalSection:
+    return TypicalSection(semichord=float(inputs["semichord"][i]), mass_per_span=float(inputs["mass_per_span"][i]),
+                          pitch_inertia=float(inputs["pitch_inertia"][i]), elastic_axis=float(inputs["elastic_axis"][i]),
+                          cg_offset=float(inputs["cg_offset"][i]), plunge_stiffness=float(inputs["plunge_stiffness"][i]),
+                          pitch_stiffness=float(inputs["pitch_stiffness"][i]),
+                          structural_damping=float(inputs["structural_damping"][i]))
+
+
+def per_design(inputs: dict, indices, method) -> list:
+    flow = Flow(density=RHO, grid=SpeedGrid(speed_min=0.0, speed_max=SPEED_MAX, speed_step=1.0))
+    return [analyze(section(inputs, i), aero=Theodorsen(), method=method, flow=flow).flutter_speed for i in indices]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--designs", type=int, default=200_000)
+    parser.add_argument("--loop", type=int, default=8, help="designs of the per-design p-k loop (k method: half)")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    n, r = args.designs, max(1, args.repeat)
+    inputs = designs(n)
+    solve_theodorsen_batch(**designs(2_000, seed=1))
+
+    t_one, out = best_of_with_result(lambda: solve_theodorsen_batch(**inputs), r)
+    cpu0 = time.process_time()
+    solve_theodorsen_batch(**inputs)
+    cpu_one = time.process_time() - cpu0
+
+    halves = [(inputs, 0, n // 2), (inputs, n // 2, n)]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        pool.map(_part, [(designs(2_000, seed=1), 0, 1_000), (designs(2_000, seed=1), 1_000, 2_000)])
+        t_two, parts = best_of_with_result(lambda: pool.map(_part, halves), r)
+    # The halves' windows differ in length (the longest of each block), so their round-off does.
+    np.testing.assert_allclose(np.concatenate(parts), out.flutter_speed, rtol=1e-12)
+
+    sample = np.linspace(0, n - 1, max(2, args.loop)).astype(int)
+    t_pk, pk = best_of_with_result(lambda: per_design(inputs, sample, PK()), 1)
+    k_sample = sample[::2]
+    t_k, kk = best_of_with_result(lambda: per_design(inputs, k_sample, KMethod()), 1)
+    worst = 0.0
+    for ref, idx in ((pk, sample), (kk, k_sample)):
+        for value, i in zip(ref, idx):
+            got = out.flutter_speed[i]
+            if value is None:
+                assert math.isnan(got), (i, got)
+            else:
+                worst = max(worst, abs(got - value) / value)
+
+    codes = np.bincount(out.status, minlength=6)
+    print(f"designs: {n:,} (status counts flutter / from zero / none / divergence first / not converged: "
+          f"{codes[0]:,} / {codes[1]:,} / {codes[2]:,} / {codes[3]:,} / {codes[4]:,}); cores: {os.cpu_count()}")
+    rows = [("batch, one process (wall)", n / t_one), ("batch, one process (CPU time)", n / cpu_one),
+            ("batch, two processes (wall)", n / t_two),
+            (f"per design, p-k ({sample.size} designs)", sample.size / t_pk),
+            (f"per design, k method ({k_sample.size} designs)", k_sample.size / t_k)]
+    for label, rate in rows:
+        print(f"{label:<42s} {rate:14,.0f} designs/s")
+    print(f"largest relative difference of U_F, batch against p-k and k  : {worst:.2e}   (bar 1e-8)")
+    print(f"ratio batch (two processes) / per-design p-k                : {(n / t_two) / (sample.size / t_pk):12,.0f}")
+    print(f"ratio batch (two processes) / per-design k method           : {(n / t_two) / (k_sample.size / t_k):12,.0f}")
+    print(f"batch on 2 cores: {n / t_two:,.0f} designs/s   (target >= 100,000)")
+
+
+if __name__ == "__main__":
+    main()

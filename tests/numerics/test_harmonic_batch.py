@@ -1,0 +1,248 @@
+"""Batched exact flutter of Theodorsen sections (issue 16, item 1, first bullet).
+
+:func:`wingflutter.campaign.theodorsen_batch.solve_theodorsen_batch` against the per-design p-k
+method (and the k method) on random designs of the sweep examples' ranges, on the Hodges & Pierce
+section's published band, and on the edge cases the p-k method decides by its own rules: a hump
+mode, a hump narrower than the batch's lattice step, an instability from U -> 0+, an envelope that
+starts above zero. The per-design methods are independent of the batch: p-k continues its roots
+in U and solves the flutter equation by bordered Newton in (U, k); the k method tracks V-g
+branches by eigenvalue continuation in k and refines them by Brent's method.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from hp_case import HP, SEA_LEVEL_DENSITY
+from tests.validation_registry import validation
+from wingflutter import Flow, SpeedGrid, TypicalSection
+from wingflutter.aero.theodorsen import Theodorsen
+from wingflutter.aero.theodorsen_function import theodorsen, theodorsen_derivative
+from wingflutter.campaign import status
+from wingflutter.campaign.theodorsen_batch import section_arrays, solve_theodorsen_batch
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES
+from wingflutter.flutter.analysis import analyze
+from wingflutter.flutter.detection import growing_at_rest
+from wingflutter.flutter.k_method import KMethod
+from wingflutter.flutter.pk import PK
+from wingflutter.numerics import harmonic_batch
+
+RHO = SEA_LEVEL_DENSITY
+B, OMEGA_ALPHA, SPEED_MAX = 1.0, 50.0, 250.0
+# The p-k and k methods converge their flutter points to about 1e-12; 1e-8 is the issue's bar.
+REL = 1e-8
+DESIGNS = 200
+# Every K_METHOD_EVERY-th random design is also solved by the k method (0.25 s a design).
+K_METHOD_EVERY = 16
+
+
+def random_designs(n: int, seed: int = 16) -> list[dict]:
+    """Nondimensional designs in the sweep examples' ranges (derandomised), mass matrix positive definite."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        d = dict(mass_ratio=float(np.exp(rng.uniform(math.log(5.0), math.log(100.0)))),
+                 radius_of_gyration_squared=rng.uniform(0.1, 0.6), elastic_axis=rng.uniform(-0.6, 0.2),
+                 cg_offset=rng.uniform(0.0, 0.4), frequency_ratio=rng.uniform(0.2, 1.5),
+                 structural_damping=rng.uniform(0.0, 0.03))
+        if d["radius_of_gyration_squared"] > 1.05 * d["cg_offset"] ** 2:
+            out.append(d)
+    return out
+
+
+def sections(designs: list[dict]) -> list[TypicalSection]:
+    return [TypicalSection.from_nondimensional(**d, semichord=B, pitch_frequency=OMEGA_ALPHA, density=RHO) for d in designs]
+
+
+def batch(secs: list[TypicalSection], *, lift_slope=2.0 * math.pi, speed_min=0.0, speed_max=SPEED_MAX):
+    def field(name):
+        return np.array([getattr(s, name) for s in secs])
+
+    return solve_theodorsen_batch(
+        semichord=field("semichord"), mass_per_span=field("mass_per_span"), pitch_inertia=field("pitch_inertia"),
+        elastic_axis=field("elastic_axis"), cg_offset=field("cg_offset"), plunge_stiffness=field("plunge_stiffness"),
+        pitch_stiffness=field("pitch_stiffness"), structural_damping=field("structural_damping"), density=RHO,
+        lift_slope=lift_slope, speed_min=speed_min, speed_max=speed_max)
+
+
+def flow(speed_min=0.0, speed_max=SPEED_MAX, step=1.0) -> Flow:
+    return Flow(density=RHO, grid=SpeedGrid(speed_min=speed_min, speed_max=speed_max, speed_step=step))
+
+
+def as_float(value) -> float:
+    return math.nan if value is None else float(value)
+
+
+@pytest.fixture(scope="module")
+def random_case():
+    secs = sections(random_designs(DESIGNS))
+    pk = [analyze(s, aero=Theodorsen(), method=PK(), flow=flow()) for s in secs]
+    k = {i: analyze(secs[i], aero=Theodorsen(), method=KMethod(), flow=flow())
+         for i in range(DESIGNS) if i % K_METHOD_EVERY == 0 or not pk[i].model["converged"]}
+    return secs, pk, k, batch(secs)
+
+
+@validation(kind="property", source="the per-design p-k method (Hassig 1971): the same harmonic flutter equation at "
+            "sigma = 0, solved by bordered Newton from its own continuation in U",
+            tolerance="1e-8 relative in U_F and omega_F (both converge to about 1e-12); equal no-flutter and "
+                      "unstable-from-zero counts")
+def test_random_designs_equal_per_design_pk(random_case):
+    secs, pk, _, out = random_case
+    trusted = np.array([r.model["converged"] for r in pk])
+    # A p-k sweep that loses a mode withholds its speed; the k method decides those designs below.
+    assert trusted.sum() >= 0.95 * DESIGNS
+    ref_speed = np.array([as_float(r.flutter_speed) for r in pk])[trusted]
+    ref_omega = np.array([as_float(r.flutter_frequency) for r in pk])[trusted]
+    speed, omega = out.flutter_speed[trusted], out.flutter_frequency[trusted]
+    assert np.array_equal(np.isnan(speed), np.isnan(ref_speed))
+    flutters = ~np.isnan(ref_speed)
+    assert 0.5 * DESIGNS < flutters.sum() < trusted.sum()
+    np.testing.assert_allclose(speed[flutters], ref_speed[flutters], rtol=REL)
+    np.testing.assert_allclose(omega[flutters], ref_omega[flutters], rtol=REL)
+    np.testing.assert_allclose(out.reduced_frequency[trusted][flutters], ref_omega[flutters] * B / ref_speed[flutters],
+                               rtol=REL)
+    assert np.array_equal(out.unstable_from_zero[trusted], np.array([r.unstable_from_zero for r in pk])[trusted])
+    names = status.status_names(out.status[trusted])
+    no_flutter = np.isin(names, (status.NO_FLUTTER, status.DIVERGENCE_FIRST)) & np.isnan(speed)
+    assert no_flutter.sum() == np.isnan(ref_speed).sum()
+    assert not np.any(names == status.NOT_CONVERGED)
+
+
+@validation(kind="property", source="the per-design k method (V-g, Theodorsen & Garrick 1940): the flutter point is "
+            "g = 0 of its branch, tracked by eigenvalue continuation in k and refined by Brent",
+            tolerance="1e-8 relative in U_F and omega_F, on every 16th random design and on each design whose "
+                      "p-k sweep withheld its speed")
+def test_random_designs_equal_per_design_k_method(random_case):
+    _, _, k, out = random_case
+    assert len(k) >= DESIGNS // K_METHOD_EVERY
+    for i, result in k.items():
+        assert not result.unstable_from_zero
+        if result.flutter_speed is None:
+            assert math.isnan(out.flutter_speed[i]), i
+            continue
+        assert out.flutter_speed[i] == pytest.approx(result.flutter_speed, rel=REL), i
+        assert out.flutter_frequency[i] == pytest.approx(result.flutter_frequency, rel=REL), i
+
+
+@validation(kind="validation", source="references.md sec. 1 (Hodges & Pierce 2011 ch. 5): exact Theodorsen lands about "
+            "1 % above the Peters 6-state U_F / (b omega_alpha) = 2.165; omega_F / omega_alpha = 0.6545; "
+            "U_D / (b omega_alpha) = sqrt(8) (closed form)",
+            tolerance="U_F 0.5 % to 1.5 % above 2.165 and omega_F within 1.5 %, as "
+                      "tests/validation/test_hodges_pierce_unsteady.py; U_D to 1e-12; p-k to 1e-8")
+def test_hodges_pierce_section():
+    section = TypicalSection.from_nondimensional(**HP, semichord=B, pitch_frequency=OMEGA_ALPHA, density=RHO)
+    out = batch([section])
+    b_omega = B * OMEGA_ALPHA
+    assert 0.005 < out.flutter_speed[0] / b_omega / 2.165 - 1.0 < 0.015
+    assert out.flutter_frequency[0] / OMEGA_ALPHA == pytest.approx(0.6545, rel=0.015)
+    assert out.divergence_speed[0] / b_omega == pytest.approx(math.sqrt(8.0), rel=1e-12)
+    assert status.status_names(out.status)[0] == status.FLUTTER
+    pk = analyze(section, aero=Theodorsen(), method=PK(), flow=flow())
+    assert out.flutter_speed[0] == pytest.approx(pk.flutter_speed, rel=REL)
+
+
+# A section with the elastic axis aft (a = 0.3) and a lift slope 1.5 x 2 pi (Prandtl-Glauert at
+# M = 0.75): its circulatory pitch damping is negative at rest, so it grows from U -> 0+ without
+# structural damping and flutters at low speed, restabilises and flutters again with it.
+AFT = {**HP, "elastic_axis": 0.3}
+AFT_LIFT_SLOPE = 1.5 * 2.0 * math.pi
+
+
+@validation(kind="edge case", source="the per-design p-k method's own rules: a hump mode (first onset counts), an "
+            "instability from U -> 0+ (growing_at_rest of its roots at rest, U_F = 0 at the root's frequency), "
+            "an envelope from speed_min > 0 (its first onset above it)",
+            tolerance="1e-8 relative in U_F and omega_F; the same unstable-from-zero flag")
+@pytest.mark.parametrize("damping, speed_min, shape", [(1e-3, 0.0, "hump"), (1e-7, 0.0, "from zero"), (1e-3, 10.0, "later")])
+def test_edge_cases_equal_per_design_pk(damping, speed_min, shape):
+    section = sections([{**AFT, "structural_damping": damping}])[0]
+    pk = analyze(section, aero=Theodorsen(lift_slope=AFT_LIFT_SLOPE), method=PK(), flow=flow(speed_min, 150.0, 0.5))
+    out = batch([section], lift_slope=AFT_LIFT_SLOPE, speed_min=speed_min, speed_max=150.0)
+    # The premises, from the p-k result alone.
+    assert pk.unstable_from_zero == (shape == "from zero")
+    if shape == "hump":
+        assert pk.humps and pk.flutter_speed < pk.humps[0][1]
+    if shape == "later":
+        assert any(c.direction < 0 and c.speed > speed_min for c in pk.crossings)
+    assert bool(out.unstable_from_zero[0]) == pk.unstable_from_zero
+    assert out.flutter_speed[0] == pytest.approx(pk.flutter_speed, rel=REL, abs=0.0)
+    assert out.flutter_frequency[0] == pytest.approx(pk.flutter_frequency, rel=REL)
+    expected = status.UNSTABLE_FROM_ZERO if shape == "from zero" else status.FLUTTER
+    assert status.status_names(out.status)[0] == expected
+
+
+@validation(kind="edge case", source="the per-design p-k method on a 0.1 m/s grid: a flutter hump from 169.8 to "
+            "178.4 m/s, narrower than one step of the batch's lattice (33 % in k)",
+            tolerance="1e-8 relative in U_F: the hump is found from the dip of |R| it leaves on the lattice")
+def test_hump_narrower_than_the_lattice_step():
+    design = dict(mass_ratio=65.37258, radius_of_gyration_squared=0.12355, elastic_axis=0.07659, cg_offset=0.10651,
+                  frequency_ratio=0.97317, structural_damping=0.02287)
+    section = sections([design])[0]
+    pk = analyze(section, aero=Theodorsen(), method=PK(), flow=flow(step=0.1))
+    onset, restabilised = pk.humps[0][:2]
+    step = 10.0 ** (1.0 / harmonic_batch.POINTS_PER_DECADE)
+    assert restabilised / onset < step
+    out = batch([section])
+    assert out.flutter_speed[0] == pytest.approx(pk.flutter_speed, rel=REL)
+
+
+@validation(kind="edge case", source="the status vocabulary (campaign.status): a design the batch cannot decide is "
+            "'not converged', never given a guessed speed",
+            tolerance="exact: NaN speeds and the status code, with one Newton step allowed")
+def test_undecided_designs_are_not_converged(monkeypatch):
+    secs = sections(random_designs(8, seed=3))
+    solved = batch(secs)
+    monkeypatch.setattr(harmonic_batch, "NEWTON_LIMIT", 1)
+    out = batch(secs)
+    assert np.all(np.isnan(out.flutter_speed))
+    flutters = status.status_names(solved.status) == status.FLUTTER
+    assert flutters.sum() >= 4
+    assert np.all(status.status_names(out.status)[flutters] == status.NOT_CONVERGED)
+
+
+@validation(kind="property", source="Hankel recurrences H0' = -H1, H1' = H0 - H1/k (DLMF 10.6.2) against a central "
+            "difference of C(k)", tolerance="1e-6 relative (the difference's error, step 1e-5 k)")
+def test_theodorsen_derivative_equals_a_central_difference():
+    k = np.geomspace(1e-3, 1e3, 13)
+    h = 1e-5 * k
+    difference = (theodorsen(k + h) - theodorsen(k - h)) / (2.0 * h)
+    np.testing.assert_allclose(theodorsen_derivative(k), difference, rtol=1e-6)
+
+
+@validation(kind="property", source="the k method's eigenproblem (M + rho b^2 Q(k) / (2 k^2)) q = Z K q assembled by "
+            "the per-design path (Theodorsen().frequency_domain) and solved by numpy.linalg.eigvals",
+            tolerance="1e-12 relative: the same matrices, round-off")
+def test_quadratic_is_the_k_method_eigenproblem():
+    secs = sections(random_designs(5, seed=7))
+    arrays = section_arrays(**{f: np.array([getattr(s, f) for s in secs]) for f in (
+        "semichord", "mass_per_span", "pitch_inertia", "elastic_axis", "cg_offset", "plunge_stiffness",
+        "pitch_stiffness", "structural_damping")}, density=RHO, lift_slope=2.0 * math.pi)
+    t, d = harmonic_batch.coefficients(arrays)
+    k = np.array([0.05, 0.3, 1.7, 9.0, 40.0])
+    t_val, d_val = harmonic_batch._values(t, d, np.zeros(5), np.log(k))
+    for i, section in enumerate(secs):
+        fd = Theodorsen().frequency_domain(section, RHO)
+        lhs = fd.mass + 0.5 * RHO * B**2 / k[i] ** 2 * fd.aero(np.array([k[i]]))[0]
+        z = np.linalg.eigvals(np.linalg.solve(fd.stiffness, lhs))
+        assert t_val[i] == pytest.approx(z.sum(), rel=1e-12)
+        assert d_val[i] == pytest.approx(z.prod(), rel=1e-12)
+
+
+def test_growing_at_rest_broadcasts_over_designs():
+    """Rows of designs give each row's own answer (the batch applies the p-k rule to all designs at once)."""
+    rng = np.random.default_rng(1)
+    rows = 1j * rng.uniform(1.0, 2.0, (6, 2)) + np.array([0.0, 1e-9, -1e-3, 0.0, 0.0, 2e-3])[:, None]
+    slopes = rng.normal(size=(6, 2)) + 1j * rng.normal(size=(6, 2))
+    slopes[3, 1] = np.nan
+    each = np.array([growing_at_rest(r, s, DEFAULT_TOLERANCES) for r, s in zip(rows, slopes)])
+    assert np.array_equal(growing_at_rest(rows, slopes, DEFAULT_TOLERANCES), each)
+    assert each.any() and not each.all()
+
+
+def test_a_free_plunge_is_refused():
+    """The p-k and k methods need every mode oscillatory in vacuo; so does the batch, by name."""
+    section = sections([HP | {"structural_damping": 0.0}])[0]
+    with pytest.raises(ValueError, match="plunge_stiffness"):
+        solve_theodorsen_batch(semichord=1.0, mass_per_span=section.mass_per_span, pitch_inertia=section.pitch_inertia,
+                               elastic_axis=-0.2, cg_offset=0.1, plunge_stiffness=0.0,
+                               pitch_stiffness=section.pitch_stiffness, density=RHO)
