@@ -151,9 +151,11 @@ AFT_LIFT_SLOPE = 1.5 * 2.0 * math.pi
 
 @validation(kind="edge case", source="the per-design p-k method's own rules: a hump mode (first onset counts), an "
             "instability from U -> 0+ (growing_at_rest of its roots at rest, U_F = 0 at the root's frequency), "
-            "an envelope from speed_min > 0 (its first onset above it)",
+            "an envelope from speed_min > 0 (its first onset above it), an onset below the batch's first window "
+            "(found by extending it)",
             tolerance="1e-8 relative in U_F and omega_F; the same unstable-from-zero flag")
-@pytest.mark.parametrize("damping, speed_min, shape", [(1e-3, 0.0, "hump"), (1e-7, 0.0, "from zero"), (1e-3, 10.0, "later")])
+@pytest.mark.parametrize("damping, speed_min, shape", [(1e-3, 0.0, "hump"), (1e-7, 0.0, "from zero"), (1e-3, 10.0, "later"),
+                                                      (5e-6, 0.0, "below the window")])
 def test_edge_cases_equal_per_design_pk(damping, speed_min, shape):
     section = sections([{**AFT, "structural_damping": damping}])[0]
     pk = analyze(section, aero=Theodorsen(lift_slope=AFT_LIFT_SLOPE), method=PK(), flow=flow(speed_min, 150.0, 0.5))
@@ -164,6 +166,8 @@ def test_edge_cases_equal_per_design_pk(damping, speed_min, shape):
         assert pk.humps and pk.flutter_speed < pk.humps[0][1]
     if shape == "later":
         assert any(c.direction < 0 and c.speed > speed_min for c in pk.crossings)
+    if shape == "below the window":
+        assert 0.0 < pk.flutter_speed < harmonic_batch.LOW_SPEED * 150.0 / harmonic_batch.K_HIGH
     assert bool(out.unstable_from_zero[0]) == pk.unstable_from_zero
     assert out.flutter_speed[0] == pytest.approx(pk.flutter_speed, rel=REL, abs=0.0)
     assert out.flutter_frequency[0] == pytest.approx(pk.flutter_frequency, rel=REL)
@@ -246,3 +250,17 @@ def test_a_free_plunge_is_refused():
         solve_theodorsen_batch(semichord=1.0, mass_per_span=section.mass_per_span, pitch_inertia=section.pitch_inertia,
                                elastic_axis=-0.2, cg_offset=0.1, plunge_stiffness=0.0,
                                pitch_stiffness=section.pitch_stiffness, density=RHO)
+
+
+@validation(kind="property", source="dimensional analysis: U_F / (b omega_alpha) and omega_F / omega_alpha depend on the "
+            "nondimensional section alone (mu, sigma, r^2, a, x_alpha, g)",
+            tolerance="1e-12 relative across b from 0.01 to 30 m and omega_alpha from 0.5 to 10^4 rad/s (round-off)")
+def test_reduced_results_do_not_depend_on_units():
+    design = {**HP, "structural_damping": 0.01}
+    reduced = []
+    for b, omega_alpha in ((1.0, 50.0), (0.01, 1e4), (30.0, 0.5)):
+        section = TypicalSection.from_nondimensional(**design, semichord=b, pitch_frequency=omega_alpha, density=RHO)
+        out = batch([section], speed_max=5.0 * b * omega_alpha)
+        reduced.append((out.flutter_speed[0] / (b * omega_alpha), out.flutter_frequency[0] / omega_alpha,
+                        out.reduced_frequency[0]))
+    np.testing.assert_allclose(reduced[1:], [reduced[0]] * 2, rtol=1e-12)

@@ -72,16 +72,18 @@ window is extended there by :data:`EXTENSION` lattice points, at most :data:`EXT
 and a design whose window still ends unstable is not decided.
 
 **Not decided** (``decided`` False, no speed given): a bracket whose Newton iteration did not
-converge, or a crossing with :math:`|d\\sigma/dU| \\le` :data:`TANGENT` :math:`|dp/dU|` (a branch
-touching zero: its direction is round-off), at or below the first onset; or a window that still
-ends unstable.
+converge (its crossing could lie anywhere in it); a crossing at or below the first onset with
+:math:`|d\\sigma/dU| \\le` :data:`TANGENT` :math:`|dp/dU|` (a branch touching zero: its direction
+is round-off); a window that still ends unstable.
 
 **At rest** (U -> 0+, k -> infinity) the p-k roots are the still-air modes of
 :math:`(P_0, K_c)`, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}`; :func:`rest_roots` gives them with
 their p-k tangents at a small speed, for the p-k method's rule of instability from rest
 (:func:`~wingflutter.flutter.detection.growing_at_rest`, applied by the caller).
 
-Every function takes arrays with a leading axis of designs; no Python loop runs over designs.
+Y is computed in units of each design's largest still-air root (a power of two, so exactly), so
+that R, of degree four in Y, neither overflows nor underflows whatever the design's units. Every
+function takes arrays with a leading axis of designs; no Python loop runs over designs.
 """
 
 from __future__ import annotations
@@ -273,7 +275,10 @@ def _rotated(t, d, g):
 
 
 def _scan(t, d, g, b, lo, hi, start, length: int):
-    """Brackets of every design on lattice points ``start .. start + length - 1`` (start: (N,) int, non-decreasing)."""
+    """Brackets of every design on lattice points ``start .. start + length - 1`` (start: (N,) int, non-decreasing).
+
+    ``b`` [m s^-1 per unit of Y^-1/2] turns sqrt((1 + g^2)/Y) / k into a speed [m/s].
+    """
     n = start.size
     first = int(start[0])
     columns = _lattice(np.arange(first, int(start[-1]) + length))
@@ -546,20 +551,25 @@ def harmonic_flutter(sections: SectionArrays, speed_min, speed_max) -> HarmonicF
     hi = np.broadcast_to(np.asarray(speed_max, float), (n,)).copy()
     t, d = coefficients(sections)
     start, length = _windows(t, d, sections.semichord, lo, hi)
+    # Y in units of the largest still-air root, a power of two (exact): R, of degree 4 in Y, then
+    # neither overflows nor underflows whatever the units of the design.
+    unit = 2.0 ** np.round(np.log2(still_air(t, d)[:, 0]))
+    t, d = t / unit[:, None], d / (unit * unit)[:, None]
     # Designs sorted by window start: those sharing one are contiguous, one matrix product each.
     order = np.argsort(start, kind="stable")
-    onset = _harmonic_flutter(sections.take(order), t[order], d[order], lo[order], hi[order], start[order], length)
+    onset = _harmonic_flutter(sections.take(order), t[order], d[order], unit[order], lo[order], hi[order], start[order],
+                              length)
     back = np.empty_like(order)
     back[order] = np.arange(n)
     return HarmonicFlutter(*(getattr(onset, f)[back] for f in ("speed", "frequency", "reduced_frequency", "decided")))
 
 
-def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int) -> HarmonicFlutter:
-    """:func:`harmonic_flutter` of designs sorted by their window ``start``."""
+def _harmonic_flutter(sections: SectionArrays, t, d, unit, lo, hi, start, length: int) -> HarmonicFlutter:
+    """:func:`harmonic_flutter` of designs sorted by their window ``start``, with Y in units ``unit`` [s^2]."""
     n = sections.size
     g, b = sections.structural_damping, sections.semichord
     found = []
-    brackets, ends = _scan(t, d, g, b, lo, hi, start, length)
+    brackets, ends = _scan(t, d, g, b / np.sqrt(unit), lo, hi, start, length)
     found.append(brackets)
     top, bottom = ends.top, ends.bottom
     top_at, bottom_at = start + length - 1, start.copy()
@@ -569,7 +579,8 @@ def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int)
             if rows.size == 0:
                 continue
             begin = top_at[rows] if which == "top" else bottom_at[rows] - EXTENSION + 1
-            more, more_ends = _scan(t[rows], d[rows], g[rows], b[rows], lo[rows], hi[rows], begin, EXTENSION)
+            more, more_ends = _scan(t[rows], d[rows], g[rows], b[rows] / np.sqrt(unit[rows]), lo[rows], hi[rows], begin,
+                                    EXTENSION)
             found.append(_Brackets(rows[more.design], more.x, more.p))
             if which == "top":
                 top = np.zeros(n, bool)
@@ -581,10 +592,10 @@ def _harmonic_flutter(sections: SectionArrays, t, d, lo, hi, start, length: int)
                 bottom_at[rows] = begin
     brackets = _Brackets(*(np.concatenate([getattr(f, name) for f in found]) for name in
                            ("design", "x", "p")))
-    return _first_onsets(sections, t, d, brackets, lo, hi, ~(top | bottom))
+    return _first_onsets(sections, t, d, unit, brackets, lo, hi, ~(top | bottom))
 
 
-def _first_onsets(sections: SectionArrays, t, d, brackets: _Brackets, lo, hi, covered) -> HarmonicFlutter:
+def _first_onsets(sections: SectionArrays, t, d, unit, brackets: _Brackets, lo, hi, covered) -> HarmonicFlutter:
     """Polish every bracket, read its direction, and keep each design's lowest onset in [lo, hi]."""
     n = sections.size
     i = brackets.design
@@ -594,7 +605,7 @@ def _first_onsets(sections: SectionArrays, t, d, brackets: _Brackets, lo, hi, co
     with np.errstate(invalid="ignore", divide="ignore"):
         # A crossing of the negative real axis (y < 0) has no real frequency: not a flutter point.
         real = y > 0.0
-        omega = np.sqrt((1.0 + g[i] ** 2) / np.where(real, y, np.nan))
+        omega = np.sqrt((1.0 + g[i] ** 2) / np.where(real, y * unit[i], np.nan))
         speed = omega * b[i] / k
     real &= np.isfinite(speed) & (speed > 0.0)
     inside = converged & real & (speed >= lo[i]) & (speed <= hi[i])
