@@ -36,8 +36,7 @@ from wingflutter.campaign.status import status_codes
 from wingflutter.core.tolerances import DEFAULT_TOLERANCES
 from wingflutter.flutter.detection import growing_at_rest
 from wingflutter.flutter.pk import ZERO_SPEED
-from wingflutter.numerics.harmonic_batch import (SectionArrays, harmonic_flutter, mixed_determinant, rest_roots,
-                                                still_air_roots)
+from wingflutter.numerics.harmonic_batch import SectionArrays, harmonic_flutter, mixed_determinant, rest_roots
 from wingflutter.numerics.hurwitz import quadratic_roots
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
@@ -141,7 +140,7 @@ def _solve_block(x: dict) -> dict:
     sections = section_arrays(**x)
     onset = harmonic_flutter(sections, lo, hi)
     speed, omega, k = onset.speed.copy(), onset.frequency.copy(), onset.reduced_frequency.copy()
-    from_zero, omega_rest = _unstable_from_rest(sections, lo, hi)
+    from_zero, omega_rest = _unstable_from_rest(sections, onset.still_air, lo, hi)
     speed[from_zero] = 0.0
     omega[from_zero] = omega_rest[from_zero]
     k[from_zero] = np.inf
@@ -151,7 +150,7 @@ def _solve_block(x: dict) -> dict:
             "status": status_codes(speed, divergence, hi, from_zero, decided), "unstable_from_zero": from_zero}
 
 
-def _unstable_from_rest(sections: SectionArrays, lo, hi):
+def _unstable_from_rest(sections: SectionArrays, p0, lo, hi):
     """The p-k method's instability from U -> 0+ per design, and the growing root's frequency [rad/s] (NaN if none).
 
     Only an envelope from ``speed_min = 0`` can be, and only a design with a still-air root within
@@ -159,12 +158,11 @@ def _unstable_from_rest(sections: SectionArrays, lo, hi):
     :math:`g\\omega/2` below it) is solved for its tangent; the others cannot grow at rest.
     """
     omega = np.full(lo.shape, np.nan)
-    p0 = still_air_roots(sections)
     near = np.abs(p0.real) <= REST_MARGIN * DEFAULT_TOLERANCES.unstable * np.max(np.abs(p0), axis=1, keepdims=True)
     rows = np.flatnonzero((lo == 0.0) & near.any(axis=1))
     from_zero = np.zeros(lo.shape, bool)
     if rows.size:
-        roots, slopes = rest_roots(sections.take(rows), ZERO_SPEED * np.maximum(hi[rows], 1.0))
+        roots, slopes = rest_roots(sections.take(rows), p0[rows], ZERO_SPEED * np.maximum(hi[rows], 1.0))
         growing = growing_at_rest(roots, slopes, DEFAULT_TOLERANCES)
         grows = growing.any(axis=1)
         from_zero[rows] = grows

@@ -77,9 +77,9 @@ converge (its crossing could lie anywhere in it); a crossing at or below the fir
 is round-off); a window that still ends unstable.
 
 **At rest** (U -> 0+, k -> infinity) the p-k roots are the still-air modes of
-:math:`(P_0, K_c)`, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}`; :func:`rest_roots` gives them with
-their p-k tangents at a small speed, for the p-k method's rule of instability from rest
-(:func:`~wingflutter.flutter.detection.growing_at_rest`, applied by the caller).
+:math:`(P_0, K_c)`, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}` (:attr:`HarmonicFlutter.still_air`);
+:func:`rest_roots` gives them with their p-k tangents at a small speed, for the p-k method's rule of
+instability from rest (:func:`~wingflutter.flutter.detection.growing_at_rest`, applied by the caller).
 
 Y is computed in units of each design's largest still-air root (a power of two, so exactly), so
 that R, of degree four in Y, neither overflows nor underflows whatever the design's units. Every
@@ -185,12 +185,15 @@ class HarmonicFlutter:
         k_F = omega_F b / U_F [-] (NaN likewise).
     decided : ndarray of bool
         False where the batch cannot tell (module docstring); its speed is then NaN.
+    still_air : ndarray (N, 2) complex
+        The p-k roots at U = 0, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}` [1/s], lowest frequency first.
     """
 
     speed: np.ndarray
     frequency: np.ndarray
     reduced_frequency: np.ndarray
     decided: np.ndarray
+    still_air: np.ndarray
 
 
 def mixed_determinant(x, y):
@@ -284,7 +287,6 @@ def _scan(t, d, g, b, lo, hi, start, length: int):
     columns = _lattice(np.arange(first, int(start[-1]) + length))
     w, ww = _monomials(columns, theodorsen(columns))
     basis = (np.vstack([w.real, w.imag]),) * 2 + (np.vstack([ww.real, ww.imag]),) * 2
-    coefs = _rotated(t, d, g)
     parts = [np.empty((SCAN_ROWS, length)) for _ in range(4)]
     ends = np.empty((4, 2, n))
     found, dips = [], []
@@ -292,6 +294,7 @@ def _scan(t, d, g, b, lo, hi, start, length: int):
     for r0 in range(0, n, SCAN_ROWS):
         r1 = min(r0 + SCAN_ROWS, n)
         edges = np.concatenate([cuts[(cuts >= r0) & (cuts < r1)], [r1]])
+        coefs = _rotated(t[r0:r1], d[r0:r1], g[r0:r1])
         for e0, e1 in zip(edges[:-1], edges[1:]):
             # Matrix products per window start (a lattice position, not a design).
             j = int(start[e0]) - first
@@ -299,15 +302,16 @@ def _scan(t, d, g, b, lo, hi, start, length: int):
                 step = max(1, GEMM_SIZE // (base.shape[0] * length))
                 for m0 in range(e0, e1, step):
                     m1 = min(m0 + step, e1)
-                    np.matmul(coef[m0:m1], base[:, j:j + length], out=out[m0 - r0:m1 - r0])
+                    np.matmul(coef[m0 - r0:m1 - r0], base[:, j:j + length], out=out[m0 - r0:m1 - r0])
         rows = r1 - r0
         t_re, t_im, d_re, d_im = (x[:rows] for x in parts)
         r = _resultant(t_re, t_im, d_re, d_im)
-        i_row, i_point = _changes(r)
+        up = r > 0.0
+        i_row, i_point = _changes(up)
         ends_p = [_imaginary_product(*(x[i_row, i_point + e] for x in (t_re, t_im, d_re, d_im)), r[i_row, i_point + e])
                   for e in (0, 1)]
         found.append((i_row + r0, start[i_row + r0] + i_point, *ends_p))
-        i_row, i_point = _dips(r)
+        i_row, i_point = _dips(r, up)
         dips.append((i_row + r0, start[i_row + r0] + i_point + 1))
         for slot, x in enumerate((t_re, t_im, d_re, d_im)):
             ends[slot, :, r0:r1] = x[:, [length - 1, 0]].T
@@ -332,15 +336,13 @@ def _log_k(j, fineness: int):
     return (math.log(10.0) / (POINTS_PER_DECADE * fineness)) * np.asarray(j, dtype=float)
 
 
-def _changes(r):
-    """(row, point) of every sign change of R between points ``point`` and ``point + 1``."""
-    up = r > 0.0
+def _changes(up):
+    """(row, point) of every sign change of R (``up``: R > 0) between points ``point`` and ``point + 1``."""
     return np.nonzero(up[:, 1:] != up[:, :-1])
 
 
-def _dips(r):
+def _dips(r, up):
     """(row, point) such that |R| has a strict local minimum at ``point + 1`` without a sign change about it."""
-    up = r > 0.0
     mag = np.abs(r)
     mid = mag[:, 1:-1]
     return np.nonzero((up[:, :-2] == up[:, 1:-1]) & (up[:, 1:-1] == up[:, 2:]) & (mid < mag[:, :-2]) & (mid < mag[:, 2:]))
@@ -366,11 +368,12 @@ def _refine_dips(t, d, g, design, point):
         t_val, d_val = _values(t[rows], d[rows], g[rows], x.ravel())
         parts = [v.reshape(j.shape) for v in (t_val.real, t_val.imag, d_val.real, d_val.imag)]
         r = _resultant(*parts)
-        i_row, i_point = _changes(r)
+        up = r > 0.0
+        i_row, i_point = _changes(up)
         ends_p = [_imaginary_product(*(v[i_row, i_point + e] for v in parts), r[i_row, i_point + e]) for e in (0, 1)]
         out.append(_Brackets(design=design[i_row], x=np.stack([x[i_row, i_point], x[i_row, i_point + 1]], axis=1),
                              p=np.stack(ends_p, axis=1)))
-        i_row, i_point = _dips(r)
+        i_row, i_point = _dips(r, up)
         design, point = design[i_row], j[i_row, i_point + 1]
     return out
 
@@ -505,27 +508,23 @@ def pk_tangent(sections: SectionArrays, p, speed):
         return (-(dw * r_u.real - bw * r_u.imag) + 1j * (cs * r_u.real - a * r_u.imag)) / det
 
 
-def still_air_roots(sections: SectionArrays) -> np.ndarray:
-    """The p-k roots at U = 0, :math:`p_0 = i\\sqrt{(1 + ig)/\\lambda}` (N, 2) [1/s], lowest frequency first."""
-    t, d = coefficients(sections)
-    return 1j * np.sqrt((1.0 + 1j * sections.structural_damping[:, None]) / still_air(t, d))
-
-
-def rest_roots(sections: SectionArrays, rest_speed):
+def rest_roots(sections: SectionArrays, p0, rest_speed):
     """The p-k roots at rest and their tangents: (roots (N, 2) [1/s], slopes (N, 2) [1/m]), lowest frequency first.
 
-    The still-air roots (:func:`still_air_roots`) carried to ``rest_speed`` [m/s] (N,) along their
-    tangent there (:func:`pk_tangent`), as the p-k continuation starts.
+    The still-air roots ``p0`` (:attr:`HarmonicFlutter.still_air`) carried to ``rest_speed`` [m/s]
+    (N,) along their tangent there (:func:`pk_tangent`), as the p-k continuation starts.
     """
-    p0 = still_air_roots(sections)
     speed = np.broadcast_to(np.asarray(rest_speed, float), (sections.size,))
     slopes = np.stack([pk_tangent(sections, p0[:, j], speed) for j in range(2)], axis=1)
     return p0 + speed[:, None] * slopes, slopes
 
 
-def _windows(t, d, b, lo, hi):
-    """First lattice point and the common length of every design's window (module docstring, step 1)."""
-    omega = 1.0 / np.sqrt(still_air(t, d))
+def _windows(lam, b, lo, hi):
+    """First lattice point and the common length of every design's window (module docstring, step 1).
+
+    ``lam`` (N, 2): :func:`still_air`.
+    """
+    omega = 1.0 / np.sqrt(lam)
     low = np.maximum(lo, LOW_SPEED * hi)
     j_lo = np.floor(POINTS_PER_DECADE * np.log10(K_LOW * omega[:, 0] * b / hi)).astype(np.int64)
     j_hi = np.ceil(POINTS_PER_DECADE * np.log10(K_HIGH * omega[:, 1] * b / low)).astype(np.int64)
@@ -550,10 +549,11 @@ def harmonic_flutter(sections: SectionArrays, speed_min, speed_max) -> HarmonicF
     lo = np.broadcast_to(np.asarray(speed_min, float), (n,)).copy()
     hi = np.broadcast_to(np.asarray(speed_max, float), (n,)).copy()
     t, d = coefficients(sections)
-    start, length = _windows(t, d, sections.semichord, lo, hi)
+    lam = still_air(t, d)
+    start, length = _windows(lam, sections.semichord, lo, hi)
     # Y in units of the largest still-air root, a power of two (exact): R, of degree 4 in Y, then
     # neither overflows nor underflows whatever the units of the design.
-    unit = 2.0 ** np.round(np.log2(still_air(t, d)[:, 0]))
+    unit = 2.0 ** np.round(np.log2(lam[:, 0]))
     t, d = t / unit[:, None], d / (unit * unit)[:, None]
     # Designs sorted by window start: those sharing one are contiguous, one matrix product each.
     order = np.argsort(start, kind="stable")
@@ -561,11 +561,12 @@ def harmonic_flutter(sections: SectionArrays, speed_min, speed_max) -> HarmonicF
                               length)
     back = np.empty_like(order)
     back[order] = np.arange(n)
-    return HarmonicFlutter(*(getattr(onset, f)[back] for f in ("speed", "frequency", "reduced_frequency", "decided")))
+    still = 1j * np.sqrt((1.0 + 1j * sections.structural_damping[:, None]) / lam)
+    return HarmonicFlutter(*(onset[j][back] for j in range(4)), still_air=still)
 
 
-def _harmonic_flutter(sections: SectionArrays, t, d, unit, lo, hi, start, length: int) -> HarmonicFlutter:
-    """:func:`harmonic_flutter` of designs sorted by their window ``start``, with Y in units ``unit`` [s^2]."""
+def _harmonic_flutter(sections: SectionArrays, t, d, unit, lo, hi, start, length: int):
+    """(speed, frequency, reduced frequency, decided) of designs sorted by their window ``start``, with Y in units ``unit`` [s^2]."""
     n = sections.size
     g, b = sections.structural_damping, sections.semichord
     found = []
@@ -595,7 +596,7 @@ def _harmonic_flutter(sections: SectionArrays, t, d, unit, lo, hi, start, length
     return _first_onsets(sections, t, d, unit, brackets, lo, hi, ~(top | bottom))
 
 
-def _first_onsets(sections: SectionArrays, t, d, unit, brackets: _Brackets, lo, hi, covered) -> HarmonicFlutter:
+def _first_onsets(sections: SectionArrays, t, d, unit, brackets: _Brackets, lo, hi, covered):
     """Polish every bracket, read its direction, and keep each design's lowest onset in [lo, hi]."""
     n = sections.size
     i = brackets.design
@@ -632,8 +633,7 @@ def _first_onsets(sections: SectionArrays, t, d, unit, brackets: _Brackets, lo, 
     out_speed[i[pick]], out_omega[i[pick]], out_k[i[pick]] = speed[pick], omega[pick], k[pick]
     for arr in (out_speed, out_omega, out_k):
         arr[undecided] = np.nan
-    return HarmonicFlutter(speed=out_speed, frequency=out_omega, reduced_frequency=out_k, decided=~undecided)
+    return out_speed, out_omega, out_k, ~undecided
 
 
-__all__ = ["HarmonicFlutter", "SectionArrays", "coefficients", "harmonic_flutter", "mixed_determinant", "pk_tangent", "rest_roots",
-           "still_air_roots"]
+__all__ = ["HarmonicFlutter", "SectionArrays", "coefficients", "harmonic_flutter", "mixed_determinant", "pk_tangent", "rest_roots"]
