@@ -59,7 +59,8 @@ from wingflutter.core.validate import InputError, positive_int
 from wingflutter.flutter.detection import LEVEL_KIND, Crossing, first_above_level
 from wingflutter.flutter.result import FlutterResult, Reference, interpret, reference_of
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
-from wingflutter.flutter.pk import coalescence_on, divergence_from_static, in_vacuo, still_air_modes
+from wingflutter.flutter.pk import (coalescence_on, divergence_from_static, growth_from_rest, in_vacuo, rest_roots,
+                                    still_air_modes)
 from wingflutter.core.sweep import Sweep
 from wingflutter.numerics.boundary import bracketed_root
 from wingflutter.numerics.continuation import continue_branches, eigenvalue_slopes
@@ -190,7 +191,16 @@ class KMethod:
         first = flutter[0] if flutter else None
         sweep = _on_grid(speeds, u, omega, g, vec, names, fd, ks)
         coal = coalescence_on(sweep, None if first is None else first.mode)
-        notes = []
+        # The k method's V-g curves start at its highest k, not at rest: whether a mode grows from
+        # U -> 0+ is the p-k rule on the roots at rest, the same for both methods.
+        start = growth_from_rest(*rest_roots(fd, float(speeds[-1])), speeds, names, self.tolerances)
+        notes = [] if start is None else [start[3]]
+        if start is not None:
+            speed, frequency, mode_name = start[:3]
+        elif first is not None:
+            speed, frequency, mode_name = first.speed, first.frequency, first.mode_name
+        else:
+            speed = frequency = mode_name = None
         if np.any(fd.damping):
             notes.append("the k method ignores the viscous structural damping matrix D; only the artificial damping g is modelled")
         notes += _coverage_notes(u, speeds, names)
@@ -198,10 +208,9 @@ class KMethod:
                                                   self.tolerances)
         notes += level_notes
         return interpret(
-            sweep=sweep, crossings=crossings, speed=None if first is None else first.speed,
-            frequency=None if first is None else first.frequency, mode_name=None if first is None else first.mode_name,
+            sweep=sweep, crossings=crossings, speed=speed, frequency=frequency, mode_name=mode_name,
             coalescence=coal, divergence_speed=divergence_from_static(fd),
-            unstable_from_zero=first is not None and np.all(g[0] > 0.0), reference=reference, classifier=classifier,
+            unstable_from_zero=start is not None, reference=reference, classifier=classifier,
             model=self.describe(), notes=notes, flow=flow, required=required,
         )
 

@@ -261,25 +261,15 @@ class PK:
         """
         sweep = self.sweep(fd, flow.grid.speeds())
         crossings, refine_failed = _crossings(fd, sweep, self.tolerance, self.max_iterations, self.tolerances)
-        lam = _finite(sweep.mode_eigenvalues)
-        # Unstable from U -> 0+ only if a mode grows from rest (its root or its growth rate at
-        # U -> 0+), never because of what it does at the first grid speed, which may already lie
-        # past a crossing at a positive speed.
-        rest = np.isfinite(sweep.rest_roots)
-        unstable_start = np.zeros(rest.size, dtype=bool)
-        if rest.any():
-            unstable_start[rest] = growing_at_rest(sweep.rest_roots[rest], sweep.rest_slopes[rest], self.tolerances)
-        from_zero = bool(sweep.speeds[0] == 0.0 and np.any(unstable_start))
+        start = growth_from_rest(sweep.rest_roots, sweep.rest_slopes, sweep.speeds, sweep.mode_names, self.tolerances)
+        from_zero = start is not None
         flutter = [c for c in crossings if c.direction > 0 and c.kind == "flutter"]
         first = flutter[0] if flutter else None
         notes = []
         speed = frequency = mode_name = None
         if from_zero:
-            speed = float(sweep.speeds[0])
-            j = int(np.flatnonzero(unstable_start)[0])
-            frequency, mode_name = float(sweep.rest_roots[j].imag), sweep.mode_names[j]
-            notes.append(f"unstable from U -> 0+: {mode_name} grows from rest (d sigma/dU = "
-                         f"{sweep.rest_slopes[j].real:.3g} 1/m at U -> 0+)")
+            speed, frequency, mode_name, note = start
+            notes.append(note)
         elif first is not None:
             speed, frequency, mode_name = first.speed, first.frequency, first.mode_name
         if sweep.aperiodic.size:
@@ -325,6 +315,37 @@ class PK:
             return (f"{where}; the flutter point is solved from the flutter equation at a crossing where its mode "
                     "converged, so it stands, but a crossing of an unconverged mode at a lower speed would not be seen"), False
         return f"{where}, all above the flutter speed", False
+
+
+def rest_roots(fd: FrequencyDomainSystem, top_speed: float, tolerance: float = PK.tolerance,
+               max_iterations: int = PK.max_iterations) -> tuple[np.ndarray, np.ndarray]:
+    """The p-k roots p [1/s] of the still-air modes at U -> 0+ and their slopes dp/dU [1/m] (NaN where
+    Newton fails): the start of the p-k continuation (:meth:`PK.sweep`), for the methods that do not
+    continue from rest (the k method)."""
+    lam0, shapes0, _ = still_air_modes(fd)
+    first = ZERO_SPEED * max(float(top_speed), 1.0)
+    p, _, _, dp, conv, _ = newton(PKEquation(fd), first, lam0.copy(), shapes0.copy(), shapes0.copy(), tolerance,
+                                  4 * max_iterations)
+    return np.where(conv, p, np.nan), np.where(conv, dp, np.nan)
+
+
+def growth_from_rest(roots: np.ndarray, slopes: np.ndarray, speeds: np.ndarray, names, tolerances: Tolerances):
+    """``(speed, omega, mode name, note)`` if a mode grows from rest and the sweep starts at U = 0, else None.
+
+    Unstable from U -> 0+ only if a mode grows from rest (its root or its growth rate at U -> 0+,
+    :func:`~wingflutter.flutter.detection.growing_at_rest`), never because of what it does at the
+    first grid speed, which may already lie past a crossing at a positive speed. One rule for the
+    p-k and k methods: ``roots`` and ``slopes`` [1/s, 1/m] are the p-k roots at rest (:func:`rest_roots`).
+    """
+    rest = np.isfinite(roots)
+    growing = np.zeros(rest.size, dtype=bool)
+    if rest.any():
+        growing[rest] = growing_at_rest(roots[rest], slopes[rest], tolerances)
+    if not (speeds[0] == 0.0 and growing.any()):
+        return None
+    j = int(np.flatnonzero(growing)[0])
+    note = (f"unstable from U -> 0+: {names[j]} grows from rest (d sigma/dU = {slopes[j].real:.3g} 1/m at U -> 0+)")
+    return float(speeds[0]), float(roots[j].imag), names[j], note
 
 
 def _aperiodic_note(sweep: PKSweep) -> str:
