@@ -114,7 +114,7 @@ def _user_files():
     yield from sorted((ROOT / "docs").glob("*.md"))
     yield from sorted((ROOT / "src").rglob("*.py"))
     yield from sorted((ROOT / "src").rglob("*.toml"))
-    yield from sorted((ROOT / "examples").iterdir())
+    yield from sorted(p for p in (ROOT / "examples").rglob("*") if p.is_file())
 
 
 def test_user_documentation_cites_only_what_users_have():

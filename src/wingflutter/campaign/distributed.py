@@ -99,8 +99,8 @@ def run_chunks(client, definition, chunk_ids, chunk_size: int, finished, *, stor
     """Compute ``chunk_ids`` on ``client``'s cluster, calling ``finished(index, result)`` for each.
 
     ``result`` is the chunk table, or the record of its file when the workers wrote it themselves
-    (``store`` given and :func:`shares_files`). A sliding window of ``2 x workers`` tasks bounds
-    memory; results arrive in completion order.
+    (``store`` given and :func:`shares_files`). A sliding window of ``2 x workers`` tasks (the
+    workers the cluster has at each refill) bounds memory; results arrive in completion order.
 
     Raises
     ------
@@ -109,8 +109,6 @@ def run_chunks(client, definition, chunk_ids, chunk_size: int, finished, *, stor
     """
     from concurrent.futures import CancelledError
 
-    workers = max(1, len(client.scheduler_info().get("workers", {})))
-    window = 2 * workers
     worker_store = store if store is not None and shares_files(client) else None
     tag = f"wingflutter-chunk-{definition.digest()[:16]}-{chunk_size}-{'w' if worker_store else 'c'}"
     pending = collections.deque(chunk_ids)
@@ -119,6 +117,9 @@ def run_chunks(client, definition, chunk_ids, chunk_size: int, finished, *, stor
     attempt, deadline = 0, None
 
     def fill() -> None:
+        # The window follows the workers the cluster has now: a batch system's jobs (dask-jobqueue)
+        # or an adaptive cluster bring workers after the run has started.
+        window = 2 * max(1, _worker_count(client) or 0)
         while pending and len(running) < window:
             index = pending.popleft()
             # Each attempt after a loss has its own keys: the lost ones may still be known as cancelled.
