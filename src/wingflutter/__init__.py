@@ -20,34 +20,70 @@ told otherwise)::
     print(analysis.result.flutter_speed, analysis.in_vacuo.frequency_hz)
 """
 
+import importlib as _importlib
+
 __version__ = "0.1.0"
 
-from wingflutter.core.validate import InputError  # noqa: E402
-from wingflutter.aero.finite_state import Jones, Peters  # noqa: E402
-from wingflutter.aero.quasi_steady import QuasiSteady, Steady  # noqa: E402
-from wingflutter.aero.strip import StripJones, StripPeters, StripQuasiSteady, StripSteady, StripTheodorsen  # noqa: E402
-from wingflutter.aero.theodorsen import Theodorsen  # noqa: E402
-from wingflutter.flutter.classify import Classifier  # noqa: E402
-from wingflutter.flutter.result import FlutterResult  # noqa: E402
-from wingflutter.flutter.analysis import Flow, analyze, flutter_at  # noqa: E402
-from wingflutter.flutter.matched import MatchedPoint, flutter_boundary, matched_point  # noqa: E402
-from wingflutter.flutter.methods import default_method  # noqa: E402
-from wingflutter.flutter.k_method import KMethod  # noqa: E402
-from wingflutter.flutter.p_method import PMethod  # noqa: E402
-from wingflutter.flutter.pk import PK  # noqa: E402
-from wingflutter.flutter.wing_analysis import FlutterModeShape, WingAnalysis, analyze_wing  # noqa: E402
-from wingflutter.core.sweep import SpeedGrid  # noqa: E402
-from wingflutter.geometry import (  # noqa: E402
-    EllipticalPlanform,
-    RectangularPlanform,
-    TabulatedPlanform,
-    TrapezoidalPlanform,
-    planform_from_dict,
-)
-from wingflutter.io.case import load_case  # noqa: E402
-from wingflutter.structure.section import TypicalSection  # noqa: E402
-from wingflutter.structure.wing import SpanwiseTable  # noqa: E402
-from wingflutter.structure.wing_model import ChordLaw, Wing  # noqa: E402
+# The public names load on first use (PEP 562), so that ``import wingflutter`` and a command
+# that needs one model do not pay for every model's dependencies (docs/theory.md, "Import cost").
+_PUBLIC = {
+    "InputError": "wingflutter.core.validate",
+    "Jones": "wingflutter.aero.finite_state",
+    "Peters": "wingflutter.aero.finite_state",
+    "QuasiSteady": "wingflutter.aero.quasi_steady",
+    "Steady": "wingflutter.aero.quasi_steady",
+    "StripJones": "wingflutter.aero.strip",
+    "StripPeters": "wingflutter.aero.strip",
+    "StripQuasiSteady": "wingflutter.aero.strip",
+    "StripSteady": "wingflutter.aero.strip",
+    "StripTheodorsen": "wingflutter.aero.strip",
+    "Theodorsen": "wingflutter.aero.theodorsen",
+    "Classifier": "wingflutter.flutter.classify",
+    "FlutterResult": "wingflutter.flutter.result",
+    "Flow": "wingflutter.flutter.analysis",
+    "analyze": "wingflutter.flutter.analysis",
+    "flutter_at": "wingflutter.flutter.analysis",
+    "MatchedPoint": "wingflutter.flutter.matched",
+    "flutter_boundary": "wingflutter.flutter.matched",
+    "matched_point": "wingflutter.flutter.matched",
+    "default_method": "wingflutter.flutter.methods",
+    "KMethod": "wingflutter.flutter.k_method",
+    "PMethod": "wingflutter.flutter.p_method",
+    "PK": "wingflutter.flutter.pk",
+    "FlutterModeShape": "wingflutter.flutter.wing_analysis",
+    "WingAnalysis": "wingflutter.flutter.wing_analysis",
+    "analyze_wing": "wingflutter.flutter.wing_analysis",
+    "SpeedGrid": "wingflutter.core.sweep",
+    "EllipticalPlanform": "wingflutter.geometry",
+    "RectangularPlanform": "wingflutter.geometry",
+    "TabulatedPlanform": "wingflutter.geometry",
+    "TrapezoidalPlanform": "wingflutter.geometry",
+    "planform_from_dict": "wingflutter.geometry",
+    "load_case": "wingflutter.io.case",
+    "TypicalSection": "wingflutter.structure.section",
+    "SpanwiseTable": "wingflutter.structure.wing",
+    "ChordLaw": "wingflutter.structure.wing_model",
+    "Wing": "wingflutter.structure.wing_model",
+}
+_SUBPACKAGES = ("aero", "atmosphere", "campaign", "cli", "core", "flutter", "geometry", "io", "numerics", "plotting",
+                "structure")
+
+
+def __getattr__(name: str):
+    """Import a public name's module (or a subpackage) on first access, then keep the value here."""
+    if name in _PUBLIC:
+        value = getattr(_importlib.import_module(_PUBLIC[name]), name)
+    elif name in _SUBPACKAGES:
+        value = _importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | set(_SUBPACKAGES))
+
 
 __all__ = [
     "__version__",

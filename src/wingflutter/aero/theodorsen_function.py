@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import hankel2, j0, j1, y0, y1
+import scipy
 
 from wingflutter.core.validate import InputError, finite, positive
 
@@ -97,11 +97,11 @@ def _hankel_ratio(k: np.ndarray) -> np.ndarray:
     real = k <= _REAL_BESSEL_K
     out = np.empty(k.shape, complex)
     kr = k[real]
-    h1 = j1(kr) - 1j * y1(kr)
-    out[real] = h1 / (h1 + 1j * (j0(kr) - 1j * y0(kr)))
+    h1 = scipy.special.j1(kr) - 1j * scipy.special.y1(kr)
+    out[real] = h1 / (h1 + 1j * (scipy.special.j0(kr) - 1j * scipy.special.y0(kr)))
     kc = k[~real]
-    h1 = hankel2(1, kc)
-    out[~real] = h1 / (h1 + 1j * hankel2(0, kc))
+    h1 = scipy.special.hankel2(1, kc)
+    out[~real] = h1 / (h1 + 1j * scipy.special.hankel2(0, kc))
     return out
 
 

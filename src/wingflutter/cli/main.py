@@ -10,19 +10,13 @@ truncation as it would with them.
 from __future__ import annotations
 
 import contextlib
+import importlib
 import os
 import sys
 
 import click
-import matplotlib
 
 from wingflutter import __version__
-from wingflutter.cli.compare_cmd import compare_command
-from wingflutter.cli.envelope_cmd import envelope_command
-from wingflutter.cli.paper_cmd import paper_command
-from wingflutter.cli.planform_cmd import planform_command
-from wingflutter.cli.solve_cmd import demo_command, solve_command
-from wingflutter.cli.sweep_cmd import EXIT_INTERRUPTED, sweep_command
 
 EXIT_CLOSED_PIPE = 128 + 13
 VERSION_LINE = f"wingflutter {__version__}"
@@ -35,6 +29,8 @@ def quiet_exits():
     try:
         yield
     except KeyboardInterrupt:
+        from wingflutter.cli.sweep_cmd import EXIT_INTERRUPTED
+
         click.echo("wingflutter: interrupted", err=True)
         sys.exit(EXIT_INTERRUPTED)
     except BrokenPipeError:
@@ -45,9 +41,32 @@ def quiet_exits():
         sys.exit(EXIT_CLOSED_PIPE)
 
 
+# Each command's module, imported when the command runs (or --help lists it), so that a command
+# imports only what it needs (docs/theory.md, "Import cost").
+COMMANDS = {
+    "solve": ("wingflutter.cli.solve_cmd", "solve_command"),
+    "demo": ("wingflutter.cli.solve_cmd", "demo_command"),
+    "sweep": ("wingflutter.cli.sweep_cmd", "sweep_command"),
+    "paper": ("wingflutter.cli.paper_cmd", "paper_command"),
+    "compare": ("wingflutter.cli.compare_cmd", "compare_command"),
+    "envelope": ("wingflutter.cli.envelope_cmd", "envelope_command"),
+    "planform-study": ("wingflutter.cli.planform_cmd", "planform_command"),
+}
+
+
 class WingflutterGroup(click.Group):
     """The command group: argument parsing (``--help``, ``--version``) and every command run under
-    :func:`quiet_exits`, ahead of click's own handlers (``Aborted!``, exit 1)."""
+    :func:`quiet_exits`, ahead of click's own handlers (``Aborted!``, exit 1). The commands of
+    :data:`COMMANDS` are loaded by name on first use."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted([*COMMANDS, *super().list_commands(ctx)])
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name in COMMANDS:
+            module, attribute = COMMANDS[name]
+            return getattr(importlib.import_module(module), attribute)
+        return super().get_command(ctx, name)
 
     def make_context(self, *args, **kwargs) -> click.Context:
         with quiet_exits():
@@ -71,21 +90,18 @@ def version_command() -> None:
     click.echo(VERSION_LINE)
 
 
-cli.add_command(solve_command)
-cli.add_command(demo_command)
-cli.add_command(sweep_command)
-cli.add_command(paper_command)
-cli.add_command(compare_command)
-cli.add_command(envelope_command)
-cli.add_command(planform_command)
 cli.add_command(version_command)
 
 
 def main() -> None:
     """Console-script entry point (also ``python -m wingflutter``)."""
     # The command line only writes figure files: a non-interactive backend, chosen here and
-    # nowhere else, so the library leaves the choice to the user's own session.
-    matplotlib.use("Agg")
+    # nowhere else, so the library leaves the choice to the user's own session. It is set in the
+    # environment, which matplotlib reads when first imported, so that a command that draws nothing
+    # never imports it; it overrides the user's MPLBACKEND, as matplotlib.use would.
+    os.environ["MPLBACKEND"] = "Agg"
+    if "matplotlib" in sys.modules:
+        sys.modules["matplotlib"].use("Agg")
     cli(prog_name="wingflutter")
 
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+import scipy
 
 from wingflutter.core.state_space import PolynomialSystem
 from wingflutter.core.sweep import Sweep
@@ -471,5 +471,5 @@ def _parabola_min(x: np.ndarray, y: np.ndarray, k: int) -> tuple[float, float]:
     coef = np.polyfit(xs - xs[1], ys, 2)
     if coef[0] <= 0:
         return float(x[k]), float(y[k])
-    res = minimize_scalar(lambda t: np.polyval(coef, t), bounds=(xs[0] - xs[1], xs[2] - xs[1]), method="bounded")
+    res = scipy.optimize.minimize_scalar(lambda t: np.polyval(coef, t), bounds=(xs[0] - xs[1], xs[2] - xs[1]), method="bounded")
     return float(xs[1] + res.x), float(max(res.fun, 0.0))

@@ -35,7 +35,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-import scipy.linalg
+import scipy
 
 from wingflutter.core.model import require_method
 from wingflutter.core.validate import InputError, positive, positive_int

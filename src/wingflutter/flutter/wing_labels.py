@@ -24,7 +24,7 @@ import re
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
+import scipy
 
 from wingflutter.flutter.result import FlutterResult
 from wingflutter.structure.wing import InVacuoModes
@@ -62,7 +62,7 @@ def branch_labels(sweep, modes: InVacuoModes) -> tuple[str, ...]:
             continue
         v = shapes[rows[0]]
         mac[j] = np.abs(vacuo.T @ mass @ v) ** 2 / np.real(v.conj() @ mass @ v)
-    branch, vacuum = linear_sum_assignment(mac, maximize=True)
+    branch, vacuum = scipy.optimize.linear_sum_assignment(mac, maximize=True)
     labels = modes.labels
     out = [""] * n
     for j, r in zip(branch, vacuum):

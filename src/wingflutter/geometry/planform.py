@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.integrate import quad
+import scipy
 
 from wingflutter.core.validate import InputError, finite_array, in_range, positive
 from ._inputs import Rule, resolve
@@ -895,7 +895,7 @@ def integrate_planform(planform: Planform, *, rtol: float = 1e-12) -> PlanformIn
     limit = 100 + 4 * len(points or ())
 
     def integral(integrand) -> float:
-        value, _ = quad(integrand, 0.0, b, points=points, epsabs=0.0, epsrel=rtol, limit=limit)
+        value, _ = scipy.integrate.quad(integrand, 0.0, b, points=points, epsabs=0.0, epsrel=rtol, limit=limit)
         return value
 
     first = integral(planform.chord)

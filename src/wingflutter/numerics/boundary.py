@@ -46,8 +46,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-from scipy.optimize import brentq
+import scipy
 
 from wingflutter.core.state_space import PolynomialSystem, SecondOrderForm
 from wingflutter.numerics.hurwitz import (  # noqa: F401 (the 2-DOF boundary is re-exported here)
@@ -161,7 +160,7 @@ def bracketed_root(f, lo: float, hi: float, tolerances: Tolerances = DEFAULT_TOL
     variable (a speed U [m/s] or a reduced frequency k [-]), and to a few ulps.
     """
     scale = max(abs(lo), abs(hi), TINY)
-    return float(brentq(f, lo, hi, args=args, xtol=tolerances.speed * scale, rtol=4 * EPS))
+    return float(scipy.optimize.brentq(f, lo, hi, args=args, xtol=tolerances.speed * scale, rtol=4 * EPS))
 
 
 def refine_crossing(system: PolynomialSystem, u0: float, u1: float, guess, tolerances: Tolerances = DEFAULT_TOLERANCES

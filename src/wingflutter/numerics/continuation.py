@@ -53,7 +53,7 @@ parameter value.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
+import scipy
 
 ACCEPT = 0.25
 CONVERGENCE = 0.5
@@ -179,7 +179,7 @@ def _assign(cost: np.ndarray) -> np.ndarray:
     else:
         valid = np.all(np.sort(perm, axis=-1) == np.arange(n), axis=-1)
     for k in np.flatnonzero(~valid):
-        rows, cols = linear_sum_assignment(cost[k])
+        rows, cols = scipy.optimize.linear_sum_assignment(cost[k])
         perm[k, rows] = cols
     return perm
 

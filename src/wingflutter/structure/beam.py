@@ -49,7 +49,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
+import scipy
 
 from wingflutter.core.validate import InputError, finite_array, positive, positive_int
 
@@ -85,7 +85,7 @@ def bending_roots(n_modes: int) -> np.ndarray:
     n_modes = positive_int("n_modes", n_modes)
     roots = np.empty(n_modes)
     for i in range(1, n_modes + 1):
-        roots[i - 1] = brentq(
+        roots[i - 1] = scipy.optimize.brentq(
             _frequency_function, (i - 1) * math.pi, i * math.pi, xtol=1e-15, rtol=4 * np.finfo(float).eps
         )
     return roots

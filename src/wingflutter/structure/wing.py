@@ -45,7 +45,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
+import scipy
 
 from wingflutter.core.validate import InputError, finite, finite_array, positive, positive_int
 from wingflutter.structure.beam import bending_roots, bending_shapes, gauss_points, torsion_shapes

@@ -33,7 +33,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
+import scipy
 
 from wingflutter.core.validate import InputError, finite, positive, positive_int
 from wingflutter.geometry.planform import Planform, RectangularPlanform, TabulatedPlanform, TrapezoidalPlanform
