@@ -7,6 +7,7 @@ module appearing where it is not needed fails, and one missing where it is neede
 that no longer sees the computation.
 """
 
+import ast
 import json
 import os
 import subprocess
@@ -71,6 +72,39 @@ def probe(tmp_path, *argv, code=None, watch=(), folder=None, env=None):
 def loaded(record, names):
     """Those of ``names`` (packages) that the probed process imported, or any module inside them."""
     return sorted(name for name in names if any(m == name or m.startswith(name + ".") for m in record["modules"]))
+
+
+def top_level_imports(path: Path):
+    """(line, module) of every import a module runs when it is imported: its top-level statements
+    and those nested in top-level ``if`` / ``try`` blocks, not those inside functions or classes."""
+    pending = list(ast.parse(path.read_text(encoding="utf-8")).body)
+    while pending:
+        node = pending.pop()
+        if isinstance(node, ast.Import):
+            yield from ((node.lineno, alias.name) for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0:
+            yield from ((node.lineno, f"{node.module}.{alias.name}") for alias in node.names)
+        elif isinstance(node, (ast.If, ast.Try)):
+            pending.extend(ast.iter_child_nodes(node))
+
+
+def test_no_module_imports_a_heavy_dependency_at_its_top():
+    """The rule of docs/theory.md, "Import cost", in the source: at a module's top, ``import
+    scipy`` only (a subpackage loads at its first attribute access), matplotlib only in
+    ``wingflutter.plotting`` (itself imported where a figure is drawn), and no table or cluster
+    library. ``from scipy import linalg`` counts as importing scipy.linalg."""
+    package = ROOT / "src" / "wingflutter"
+    heavy = ("scipy.", *(f"{name}" for name in (*DRAWING, *TABLES, *CLUSTER)))
+    offences = []
+    for path in sorted(package.rglob("*.py")):
+        plotting = path.relative_to(package).parts[0] == "plotting"
+        for line, module in top_level_imports(path):
+            if plotting and module.split(".")[0] in DRAWING:
+                continue
+            if any(module == name or module.startswith(name if name.endswith(".") else name + ".")
+                   for name in heavy):
+                offences.append(f"{path.relative_to(ROOT)}:{line}: {module}")
+    assert offences == []
 
 
 def test_import_wingflutter_loads_no_dependency(tmp_path):
