@@ -55,32 +55,32 @@ from wingflutter.core.state_space import PolynomialSystem, second_order_matrices
 from wingflutter.structure.damping import viscous_damping
 
 
-def _downwash_vectors(b: float, a: float):
-    """(d, s, e) of the module docstring for semichord b [m] and elastic axis a [-]."""
-    d = np.array([1.0, b * (0.5 - a)])
-    s = np.array([0.0, 1.0])
-    e = np.array([1.0, -b * (a + 0.5)])
+def _downwash_vectors(b, a):
+    """(d, s, e) of the module docstring for semichord b [m] and elastic axis a [-], arrays (..., 2)."""
+    one, zero = np.ones_like(b), np.zeros_like(b)
+    d = np.stack([one, b * (0.5 - a)], axis=-1)
+    s = np.stack([zero, one], axis=-1)
+    e = np.stack([one, -b * (a + 0.5)], axis=-1)
     return d, s, e
 
 
-def _structural_rows(section, density: float, circulatory_fraction: float, lift_slope: float):
+def _outer(x, y):
+    """Outer products of the last axes of x (..., n) and y (..., m): (..., n, m)."""
+    return x[..., :, None] * y[..., None, :]
+
+
+def _structural_rows(mass, b, a, density, circulatory_fraction: float, lift_slope: float):
     """Total mass, and the rate / stiffness matrices of the qdd equation without lag terms."""
-    b, a = float(section.semichord), float(section.elastic_axis)
     m_nc, c_nc = apparent_mass_matrices(b, a, density)
     c_c, k_c = circulatory_matrices(b, a, density, lift_slope)
-    mass = section.mass_matrix() + m_nc
-    return mass, c_nc + circulatory_fraction * c_c, circulatory_fraction * k_c
+    return mass + m_nc, c_nc + circulatory_fraction * c_c, circulatory_fraction * k_c
 
 
-def _assemble(section, mass, rate, stiffness, n_lag: int):
-    """A0, A1, A2 of ``x = [q, qdot, lag states]`` with the kinematic and structural rows filled.
-
-    Rows of ``qdd`` hold ``-M^-1 (K q + (C_s + U C) qdot + U^2 K_a q)`` (``mass``, ``rate``,
-    ``stiffness`` from :func:`_structural_rows`, C_s the section's viscous structural damping);
-    the caller adds the lag-state coupling and the lag rows.
-    """
-    return second_order_matrices(mass, rate, section.stiffness_matrix(), stiffness, lag_states=n_lag,
-                                 structural_damping=viscous_damping(section))
+def _design_arrays(mass, stiffness, semichord, elastic_axis, density):
+    """The inputs of ``matrices`` as float arrays: M and K (..., 2, 2), b, a and rho (...) broadcast together."""
+    mass, stiffness = np.asarray(mass, dtype=float), np.asarray(stiffness, dtype=float)
+    b, a, rho = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (semichord, elastic_axis, density)))
+    return mass, stiffness, b, a, rho
 
 
 class _FiniteStateModel(_FrequencyDomainModel):
@@ -88,7 +88,31 @@ class _FiniteStateModel(_FrequencyDomainModel):
     methods = ("p", "pk", "k")
     methods_note = ""
 
-    def _polynomial(self, a0, a1, a2, section) -> PolynomialSystem:
+    def matrices(self, *, mass, stiffness, semichord, elastic_axis, density, structural_damping=None):
+        """A0, A1, A2 of the state matrix, broadcasting over leading axes of designs.
+
+        Parameters
+        ----------
+        mass, stiffness : array_like (..., 2, 2)
+            Structural M and K of the sections (:class:`~wingflutter.structure.section.TypicalSection`).
+        semichord, elastic_axis, density : array_like (...)
+            b [m], a [-], rho [kg/m^3].
+        structural_damping : array_like (..., 2, 2), optional
+            The viscous structural damping C_s (None: none).
+
+        Returns
+        -------
+        a0, a1, a2 : ndarray (..., n, n)
+            [1/s], [1/m], [s/m^2].
+        """
+        raise NotImplementedError
+
+    def system(self, section, density: float) -> PolynomialSystem:
+        """The state matrices of ``section`` in air of ``density`` [kg/m^3] (:meth:`matrices`)."""
+        positive("density", density)
+        a0, a1, a2 = self.matrices(mass=section.mass_matrix(), stiffness=section.stiffness_matrix(),
+                                   semichord=float(section.semichord), elastic_axis=float(section.elastic_axis),
+                                   density=density, structural_damping=viscous_damping(section))
         return PolynomialSystem(
             a0=a0, a1=a1, a2=a2, dof_names=tuple(section.dof_names), second_order=None, dof_scale=section.dof_scale()
         )
@@ -99,6 +123,7 @@ class Jones(_FiniteStateModel):
     """R. T. Jones's two-lag indicial approximation of Theodorsen's theory.
 
     Parameters: ``lift_slope`` (:class:`~wingflutter.aero.quasi_steady.SectionModel`).
+    The state is x = [h, alpha, hdot, alphadot, y_1, y_2] (y_i [m]).
     """
 
     name = "jones"
@@ -107,23 +132,23 @@ class Jones(_FiniteStateModel):
         """Jones's C(k) = 1 - 0.165/(1 - 0.0455 i/k) - 0.335/(1 - 0.3 i/k) [-]."""
         return JONES.circulation(k)
 
-    def system(self, section, density: float) -> PolynomialSystem:
-        """State matrices with x = [h, alpha, hdot, alphadot, y_1, y_2] (y_i [m])."""
-        positive("density", density)
+    def matrices(self, *, mass, stiffness, semichord, elastic_axis, density, structural_damping=None):
         lag = JONES.lag_state_matrices()
         phi0 = lag.feedthrough
-        b, a = float(section.semichord), float(section.elastic_axis)
+        mass, stiffness, b, a, rho = _design_arrays(mass, stiffness, semichord, elastic_axis, density)
         d, s, e = _downwash_vectors(b, a)
-        mass, rate, stiffness = _structural_rows(section, density, phi0, self.circulatory_lift_slope)
+        mass, rate, aero_stiffness = _structural_rows(mass, b, a, rho, phi0, self.circulatory_lift_slope)
         solve = np.linalg.solve
         n, n_lag = 2, lag.state.shape[0]
-        a0, a1, a2 = _assemble(section, mass, rate, stiffness, n_lag)
+        # Rows of qdd: -M^-1 (K q + (C_s + U C) qdot + U^2 K_a q); the lag coupling and rows follow.
+        a0, a1, a2 = second_order_matrices(mass, rate, stiffness, aero_stiffness, lag_states=n_lag,
+                                           structural_damping=structural_damping)
         q, qd, z = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + n_lag)
-        a2[qd, z] = -solve(mass, self.circulatory_lift_slope * density * np.outer(e, lag.output))
-        a0[z, qd] = np.outer(lag.input, d)
-        a1[z, q] = np.outer(lag.input, s)
-        a1[z, z] = lag.state / b
-        return self._polynomial(a0, a1, a2, section)
+        a2[..., qd, z] = -solve(mass, self.circulatory_lift_slope * rho[..., None, None] * _outer(e, lag.output))
+        a0[..., z, qd] = _outer(lag.input, d)
+        a1[..., z, q] = _outer(lag.input, s)
+        a1[..., z, z] = lag.state / b[..., None, None]
+        return a0, a1, a2
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,6 +162,7 @@ class Peters(_FiniteStateModel):
         :mod:`wingflutter.aero.peters`).
 
     ``lift_slope`` as in :class:`~wingflutter.aero.quasi_steady.SectionModel`.
+    The state is x = [h, alpha, hdot, alphadot, lambda_1..lambda_N] (lambda [m/s]).
     """
 
     states: int = 6
@@ -150,25 +176,25 @@ class Peters(_FiniteStateModel):
         """C_N(k) = 1 - (i k/2) b^T (i k A + I)^-1 c [-]."""
         return peters_circulation(k, self.states)
 
-    def system(self, section, density: float) -> PolynomialSystem:
-        """State matrices with x = [h, alpha, hdot, alphadot, lambda_1..lambda_N] (lambda [m/s])."""
-        positive("density", density)
+    def matrices(self, *, mass, stiffness, semichord, elastic_axis, density, structural_damping=None):
         big_a, b_p, c_p, _ = peters_matrices(self.states)
-        b, a = float(section.semichord), float(section.elastic_axis)
+        mass, stiffness, b, a, rho = _design_arrays(mass, stiffness, semichord, elastic_axis, density)
         d, s, e = _downwash_vectors(b, a)
-        mass, rate, stiffness = _structural_rows(section, density, 1.0, self.circulatory_lift_slope)
+        mass, rate, aero_stiffness = _structural_rows(mass, b, a, rho, 1.0, self.circulatory_lift_slope)
         solve = np.linalg.solve
         n, n_lag = 2, self.states
-        a0, a1, a2 = _assemble(section, mass, rate, stiffness, n_lag)
+        # Rows of qdd: -M^-1 (K q + (C_s + U C) qdot + U^2 K_a q); the lag coupling and rows follow.
+        a0, a1, a2 = second_order_matrices(mass, rate, stiffness, aero_stiffness, lag_states=n_lag,
+                                           structural_damping=structural_damping)
         qd, z = slice(n, 2 * n), slice(2 * n, 2 * n + n_lag)
-        a1[qd, z] = solve(mass, 0.5 * self.circulatory_lift_slope * density * b * np.outer(e, b_p))
+        a1[..., qd, z] = solve(mass, (0.5 * self.circulatory_lift_slope * rho * b)[..., None, None] * _outer(e, b_p))
         gain = solve(big_a, c_p)
         # lambda' = A^-1 c (d^T qdd + U s^T qdot) - (U/b) A^-1 lambda, qdd from the rows above.
-        for coefficient, ddot in zip((a0, a1, a2), (a0[qd], a1[qd], a2[qd])):
-            coefficient[z] += np.outer(gain, d @ ddot)
-        a1[z, qd] += np.outer(gain, s)
-        a1[z, z] -= solve(big_a, np.eye(n_lag)) / b
-        return self._polynomial(a0, a1, a2, section)
+        for coefficient, ddot in zip((a0, a1, a2), (a0[..., qd, :], a1[..., qd, :], a2[..., qd, :])):
+            coefficient[..., z, :] += _outer(gain, (d[..., None, :] @ ddot)[..., 0, :])
+        a1[..., z, qd] += _outer(gain, s)
+        a1[..., z, z] -= solve(big_a, np.eye(n_lag)) / b[..., None, None]
+        return a0, a1, a2
 
 
 __all__ = ["Jones", "Peters"]

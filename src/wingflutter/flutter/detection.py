@@ -306,11 +306,12 @@ def growing_at_rest(row: np.ndarray, slopes: np.ndarray, tolerances: Tolerances)
     times the largest finite |d lambda / dU|, the relative threshold of
     :func:`~wingflutter.core.tolerances.is_unstable` applied to the first-order term, so that
     the round-off of a zero rate never counts. No grid speed plays a part: what a branch does at
-    the first grid speed may already be a crossing at a positive speed.
+    the first grid speed may already be a crossing at a positive speed. Stacked rows (..., n)
+    are decided row by row.
     """
-    finite = np.abs(slopes[np.isfinite(slopes)])
-    threshold = tolerances.unstable * (float(np.max(finite)) if finite.size else np.inf)
-    neutral = np.abs(row.real) <= tolerances.unstable * float(eigenvalue_scale(row)[0])
+    finite = np.max(np.where(np.isfinite(slopes), np.abs(slopes), -np.inf), axis=-1, keepdims=True)
+    threshold = tolerances.unstable * np.where(finite >= 0.0, finite, np.inf)
+    neutral = np.abs(row.real) <= tolerances.unstable * eigenvalue_scale(row)
     rates = slopes.real
     growing = neutral & ~is_real_root(row, tolerances) & np.isfinite(rates) & (rates > threshold)
     return is_unstable(row, tolerances) | growing

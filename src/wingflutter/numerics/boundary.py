@@ -363,20 +363,21 @@ def reduced_time_form(system: PolynomialSystem) -> tuple[np.ndarray, np.ndarray]
     :math:`U^{-2}`. Every model of wingflutter without structural damping has this form: the
     aerodynamic terms scale with the dynamic pressure and the lag poles with U/b. A structural
     damping (a rate term of :math:`A_0`, power 1) has not: such a system takes the quadratic
-    bialternate problem in U, up to ``MAX_COMPANION_STATES`` states.
+    bialternate problem in U, up to ``MAX_COMPANION_STATES`` states. Stacked matrices
+    (..., n, n) of systems of one layout give stacked forms, from the union of their nonzeros.
 
     Returns
     -------
-    b0 : ndarray (n, n)
+    b0 : ndarray (..., n, n)
         Reduced-time matrix at infinite speed [1/m].
-    b2 : ndarray (n, n)
+    b2 : ndarray (..., n, n)
         Its structural-stiffness part, per :math:`1/U^2` [m/s^2].
     """
     n, n_dof = system.n_states, system.n_dof
     for lag_exponent in (0, 1):
         e = np.full(n, lag_exponent)
         e[:n_dof], e[n_dof:2 * n_dof] = 0, 1
-        b0, b2 = np.zeros((n, n)), np.zeros((n, n))
+        b0, b2 = np.zeros(system.a0.shape), np.zeros(system.a0.shape)
         for k, a in enumerate((system.a0, system.a1, system.a2)):
             power = 1 + e[:, None] - e[None, :] - k
             nonzero = a != 0.0
@@ -427,7 +428,7 @@ def _reduced_hopf_roots(b0: np.ndarray, b2: np.ndarray, *, shift: float,
 
 
 def bialternate_sum(a: np.ndarray) -> np.ndarray:
-    """The bialternate sum :math:`2A \\odot I` of an (n, n) matrix, of size n(n-1)/2.
+    """The bialternate sum :math:`2A \\odot I` of an (n, n) matrix, of size n(n-1)/2 (stacked over leading axes).
 
     Its eigenvalues are the pairwise sums :math:`\\lambda_i + \\lambda_j`, i < j (Stephanos 1900;
     Govaerts, *Numerical Methods for Bifurcations of Dynamical Equilibria*, SIAM 2000, sec. 4.4).
@@ -437,27 +438,27 @@ def bialternate_sum(a: np.ndarray) -> np.ndarray:
     It is linear in A, so a polynomial system keeps its polynomial form.
     """
     a = np.asarray(a)
-    n = a.shape[0]
+    n = a.shape[-1]
     p, q = np.tril_indices(n, -1)
     m = p.size
     index = -np.ones((n, n), dtype=np.intp)
     index[p, q] = np.arange(m)
-    out = np.zeros((m, m), dtype=a.dtype)
+    out = np.zeros(a.shape[:-2] + (m, m), dtype=a.dtype)
     rows = np.arange(m)
-    out[rows, rows] = a[p, p] + a[q, q]
+    out[..., rows, rows] = a[..., p, p] + a[..., q, q]
     for k in range(n):
         # column (k, q) for the row (p, q): s = q, r = k != p, needs k > q
         valid = (k > q) & (k != p)
-        out[rows[valid], index[k, q[valid]]] += a[p[valid], k]
+        out[..., rows[valid], index[k, q[valid]]] += a[..., p[valid], k]
         # column (p, k): r = p, s = k != q, needs k < p
         valid = (k < p) & (k != q)
-        out[rows[valid], index[p[valid], k]] += a[q[valid], k]
+        out[..., rows[valid], index[p[valid], k]] += a[..., q[valid], k]
         # column (q, k): r = q, needs k < q
         valid = k < q
-        out[rows[valid], index[q[valid], k]] -= a[p[valid], k]
+        out[..., rows[valid], index[q[valid], k]] -= a[..., p[valid], k]
         # column (k, p): s = p, needs k > p
         valid = k > p
-        out[rows[valid], index[k, p[valid]]] -= a[q[valid], k]
+        out[..., rows[valid], index[k, p[valid]]] -= a[..., q[valid], k]
     return out
 
 

@@ -1,0 +1,145 @@
+"""Exact flutter and divergence of many typical sections with finite-state aerodynamics, vectorised.
+
+The Jones and Peters models (:mod:`wingflutter.aero.finite_state`) on arrays of designs: the
+state matrices come from the models' own assembly (:meth:`~wingflutter.aero.finite_state.Jones.matrices`,
+the one :meth:`~wingflutter.aero.finite_state.Jones.system` calls for one section) with the mass
+and stiffness of :func:`~wingflutter.structure.section.section_mass_matrix` and
+:func:`~wingflutter.structure.section.section_stiffness_matrix`; the exact boundary is
+:func:`wingflutter.numerics.state_batch.state_boundaries`, in blocks of :data:`BLOCK` designs.
+The result is that of ``analyze(section, aero=aero, method=PMethod())`` per design, by the
+p-method's rules (:mod:`wingflutter.flutter.p_method`):
+
+* **unstable from U -> 0+** (a root that grows from rest, :func:`~wingflutter.flutter.detection.growing_at_rest`
+  of the eigenvalues and slopes at U = 0): U_F = 0, whatever speed_min, at the still-air
+  frequency of the oscillatory root whose damping grows fastest;
+* **an envelope that starts inside an unstable region** (speed_min > 0 and an oscillatory root
+  unstable there, below any exact flutter point): U_F = speed_min, at the frequency of the
+  unstable oscillatory root that grows fastest there;
+* otherwise the lowest exact Hopf point in [speed_min, speed_max] that destabilises the system.
+
+The divergence speed is the lowest det A(U) = 0 at any speed. The status is
+:func:`~wingflutter.campaign.status.status_codes`; a design the batch cannot decide
+(:data:`~wingflutter.numerics.state_batch.UNDECIDED`, given in ``undecided``) has NaN speeds and
+the status ``not converged``: neither a flutter speed nor "no flutter" can be claimed for it.
+Sections without structural damping only (the batch needs the reduced-time form).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.campaign.status import status_codes
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, Tolerances, is_real_root, is_unstable
+from wingflutter.flutter.detection import growing_at_rest
+from wingflutter.numerics.state_batch import DECIDED, state_boundaries
+from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
+
+# Designs per block: the largest arrays are the bialternate sums, n(n-1)/2 squared per design
+# (16 kB for Peters with 6 states), so 512 designs keep each under 10 MB while numpy's per-call
+# overhead (a few microseconds per call, about 300 calls per block) stays below 1 % of the
+# block's linear algebra (benchmarks/bench_state_batch.py).
+BLOCK = 512
+
+
+@dataclass(frozen=True)
+class StateBatchResult:
+    """Per-design results (arrays of shape (D,)).
+
+    Attributes
+    ----------
+    flutter_speed : float array
+        U_F [m/s] by the p-method's rules (module docstring); 0 when unstable from U -> 0+, NaN
+        where there is none or the design is undecided.
+    flutter_frequency : float array
+        omega_F [rad/s] (NaN: no flutter).
+    exact_flutter_speed : float array
+        The lowest exact destabilising Hopf point in the envelope [m/s] (the per-design
+        ``exact_flutter_speed``), NaN where there is none.
+    divergence_speed : float array
+        Lowest U_D [m/s] at any speed, NaN where there is none.
+    status : int8 array
+        Index into :data:`wingflutter.campaign.status.STATUSES`.
+    unstable_from_zero : bool array
+    undecided : int8 array
+        Index into :data:`wingflutter.numerics.state_batch.UNDECIDED` (0: decided).
+    """
+
+    flutter_speed: np.ndarray
+    flutter_frequency: np.ndarray
+    exact_flutter_speed: np.ndarray
+    divergence_speed: np.ndarray
+    status: np.ndarray
+    unstable_from_zero: np.ndarray
+    undecided: np.ndarray
+
+
+def solve_state_batch(aero, *, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
+                      pitch_stiffness, density, speed_min=0.0, speed_max=250.0,
+                      tolerances: Tolerances = DEFAULT_TOLERANCES) -> StateBatchResult:
+    """Exact flutter / divergence boundary of every design with ``aero`` (a Jones or Peters model), vectorised.
+
+    Parameters
+    ----------
+    aero : Jones or Peters
+        The model and its options (lift slope, compressibility, inflow states).
+    semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness : array_like
+        The :class:`~wingflutter.structure.section.TypicalSection` fields per design
+        (b [m], m [kg/m], I_alpha [kg m^2/m], a [-], x_alpha [-], k_h [N/m/m], k_alpha [N m/rad/m]).
+    density : array_like
+        rho [kg/m^3].
+    speed_min, speed_max : array_like
+        The envelope [m/s] (the p-method's grid limits).
+    tolerances : Tolerances
+        Those of the p-method (:class:`~wingflutter.flutter.p_method.PMethod`).
+
+    Returns
+    -------
+    StateBatchResult
+
+    Notes
+    -----
+    Designs are assumed valid (as for :func:`~wingflutter.campaign.batch.solve_batch`).
+    """
+    inputs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (
+        semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness, density,
+        speed_min, speed_max)))
+    count = inputs[0].shape[0]
+    out = {name: np.empty(count, dtype=dt) for name, dt in RESULT_DTYPES.items()}
+    for start in range(0, count, BLOCK):
+        block = _solve_block(aero, *(x[start:start + BLOCK] for x in inputs), tolerances=tolerances)
+        for name, value in block.items():
+            out[name][start:start + BLOCK] = value
+    return StateBatchResult(**out)
+
+
+RESULT_DTYPES = {"flutter_speed": float, "flutter_frequency": float, "exact_flutter_speed": float,
+                 "divergence_speed": float, "status": np.int8, "unstable_from_zero": bool, "undecided": np.int8}
+
+
+def _solve_block(aero, b, m, i_a, a, x_a, kh, ka, rho, lo, hi, *, tolerances: Tolerances) -> dict:
+    a0, a1, a2 = aero.matrices(mass=section_mass_matrix(m, i_a, b, x_a), stiffness=section_stiffness_matrix(kh, ka),
+                               semichord=b, elastic_axis=a, density=rho)
+    found = state_boundaries(a0, a1, a2, n_dof=2, speed_min=lo, speed_max=hi, tolerances=tolerances)
+    decided = found.undecided == DECIDED
+    from_zero = decided & np.any(growing_at_rest(found.rest_values, found.rest_slopes, tolerances), axis=-1)
+    speed, omega = found.flutter_speed.copy(), found.flutter_frequency.copy()
+    start = decided & ~from_zero & (lo > 0.0) & ~(speed <= lo)
+    unstable = is_unstable(found.start_values, tolerances) & ~is_real_root(found.start_values, tolerances)
+    start &= np.any(unstable, axis=-1)
+    speed[start], omega[start] = lo[start], _fastest(found.start_values, np.where(unstable, found.start_values.real, -math.inf))[start]
+    rates = np.where(growing_at_rest(found.rest_values, found.rest_slopes, tolerances), found.rest_slopes.real, -math.inf)
+    oscillatory = ~is_real_root(found.rest_values, tolerances)
+    speed[from_zero], omega[from_zero] = 0.0, _fastest(found.rest_values, np.where(oscillatory, rates, -math.inf))[from_zero]
+    return {"flutter_speed": speed, "flutter_frequency": omega, "exact_flutter_speed": found.flutter_speed,
+            "divergence_speed": found.divergence_speed, "status": status_codes(speed, found.divergence_speed, hi, from_zero, decided),
+            "unstable_from_zero": from_zero, "undecided": found.undecided}
+
+
+def _fastest(values, growth):
+    """|omega| [rad/s] of the root of each row of ``values`` with the largest ``growth`` (NaN: none finite)."""
+    best = np.argmax(growth, axis=-1)
+    rows = np.arange(values.shape[0])
+    return np.where(np.isfinite(growth[rows, best]), np.abs(values[rows, best].imag), np.nan)

@@ -1,0 +1,551 @@
+"""Exact flutter and divergence boundaries of many finite-state systems at once.
+
+The systems are D polynomial state matrices :math:`A(U) = A_0 + U A_1 + U^2 A_2` of one layout
+(the same coordinates and lag states, stacked along a leading axis of designs), such as the Jones
+and Peters typical sections of :mod:`wingflutter.aero.finite_state`. Every step is one numpy call
+over the stack; the only Python loops run over the candidates of a design (their rank) and the
+Newton iterations, never over designs.
+
+**Every Hopf point, no scan.** The route is that of :mod:`wingflutter.numerics.boundary`: in
+reduced time (:func:`~wingflutter.numerics.boundary.reduced_time_form`, here on the stack)
+:math:`B(\\theta) = B_0 + \\theta B_2`, :math:`\\theta = 1/U^2`, has a pair summing to zero exactly
+at the real roots of :math:`\\det(C_0 + \\theta C_2) = 0`, :math:`C_k = 2B_k \\odot I` (bialternate
+sums). With a shift :math:`\\theta_s` and :math:`C_s = C_0 + \\theta_s C_2`, the roots are
+:math:`\\theta = \\theta_s - 1/\\mu` for the eigenvalues :math:`\\mu` of the small matrix
+:math:`(C_s^{-1})_{S,:} (C_2)_{:,S}`, where S are the nonzero columns of :math:`C_2`: the index
+pairs that touch a nonzero column of :math:`B_2`, which holds the structural stiffness and so
+lives in the n_dof coordinate columns. S has 2n - 3 pairs for two degrees of freedom, 9 for
+Jones (n = 6) and 17 for Peters with 6 inflow states (n = 10), against the 123-of-276 style row
+count of the per-design route; both give the same roots (the rank of :math:`C_2` is the same).
+Every Hopf point of every design is an eigenvalue of that matrix, so a flutter region, however
+narrow, cannot fall between two speeds: there are no speeds. (A coarse eigenvalue scan over
+speeds cannot promise this; it also costs more: one 10 x 10 eigenvalue problem per speed against
+one 17 x 17 problem per design, ``benchmarks/bench_state_batch.py``.)
+
+**Refinement.** Each real positive candidate in the envelope, in ascending order, is checked as
+:func:`~wingflutter.numerics.boundary._polished_hopf` checks it (the pair of A(U) closest to
+summing to zero must be a complex-conjugate pair; its upper member is the branch) and refined by
+Newton's method on :math:`\\sigma(U) = \\mathrm{Re}\\,\\lambda(U)` of that branch, with the exact
+derivative :math:`d\\lambda/dU = w^H A'(U) v / w^H v` (left and right eigenvectors), to a step
+below ``tolerances.speed`` relative. Its direction is the rule of
+:func:`~wingflutter.numerics.boundary._direction`. The first candidate that destabilises
+inside [speed_min, speed_max] is the design's exact flutter speed; later candidates are looked at
+only for the designs still undecided, rank by rank.
+
+**Divergence.** det A(U) = 0 is :math:`\\det B(\\theta) = 0`; :math:`B_2` has nonzero columns only
+in the set Q of coordinate columns, so with :math:`B_s = B_0 + \\theta_s B_2` the roots are
+:math:`\\theta = \\theta_s - 1/\\nu` for the eigenvalues of the |Q| x |Q| matrix
+:math:`(B_s^{-1} B_2)_{Q,Q}`. The lowest positive U is the divergence speed, at any speed.
+
+**What the caller decides.** The eigenvalues and their derivatives at U = 0 (the p-method's
+instability from U -> 0+, :func:`~wingflutter.flutter.detection.growing_at_rest`) and the
+eigenvalues at speed_min (an envelope that starts inside an unstable region) are returned for the
+caller, which applies the p-method's rules.
+
+**Undecided designs** get a reason code (:data:`UNDECIDED`) and NaN results, never a guess: a
+shifted pencil singular to working precision at both shifts, a structural stiffness with
+dependent columns (a free plunge, k_h = 0: det A(U) vanishes at every speed and the kernel of
+:math:`C_2` is not the generic one), or a candidate whose branch changes growth near it but whose
+crossing Newton's method could not locate (a nearly tangent crossing).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wingflutter.core.state_space import PolynomialSystem
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
+from wingflutter.numerics.boundary import TINY, bialternate_sum, reduced_time_form
+from wingflutter.numerics.continuation import eigenvalue_slopes
+
+#: Reasons a design is left undecided (index 0: decided).
+UNDECIDED = ("", "the shifted bialternate pencil is singular to working precision at both shifts, or the "
+                 "structural stiffness columns are dependent (a free plunge)",
+             "det A(U) = 0 is singular to working precision at both shifts (det A(U) may vanish at every speed)",
+             "a branch changes growth near a candidate but Newton's method does not locate its crossing")
+DECIDED, FLUTTER_PENCIL, DIVERGENCE_PENCIL, NOT_LOCATED = (np.int8(i) for i in range(4))
+# Newton's method on sigma(U) converges quadratically from a candidate within the Hopf window
+# (1e-3 relative): four steps reach round-off from there; eight leave a margin for the widened
+# window of an ill-conditioned pencil (1/8), and a branch that has not converged by then is not
+# approaching a simple crossing.
+MAX_NEWTON_STEPS = 8
+# Diagonal balancing by powers of two (LAPACK's xGEBAL without permutations) converges in a few
+# sweeps; ten is a cap, not a tolerance: more sweeps change the scaling by less than a factor 2.
+BALANCE_SWEEPS = 10
+# xGEBAL accepts a new scaling of a row and column when it reduces their norms' sum below this
+# fraction of its old value (LAPACK's FACTOR).
+BALANCE_GAIN = 0.95
+
+
+@dataclass(frozen=True)
+class StateBoundary:
+    """The exact boundary of each of D systems.
+
+    Attributes
+    ----------
+    flutter_speed : ndarray (D,)
+        The lowest exact Hopf point U [m/s] in [speed_min, speed_max] at which the system loses
+        stability (NaN: none, or undecided).
+    flutter_frequency : ndarray (D,)
+        omega [rad/s] of the neutral pair there (NaN: none).
+    divergence_speed : ndarray (D,)
+        The lowest U > 0 [m/s] with det A(U) = 0, at any speed (NaN: none, or undecided).
+    rest_values, rest_slopes : ndarray (D, n) complex
+        Eigenvalues of A(0) [1/s] and their derivatives d lambda / dU [1/m].
+    start_values : ndarray (D, n) complex
+        Eigenvalues of A(speed_min) [1/s] (those of A(0) where speed_min = 0).
+    undecided : ndarray (D,) int8
+        Index into :data:`UNDECIDED` (0: decided).
+    """
+
+    flutter_speed: np.ndarray
+    flutter_frequency: np.ndarray
+    divergence_speed: np.ndarray
+    rest_values: np.ndarray
+    rest_slopes: np.ndarray
+    start_values: np.ndarray
+    undecided: np.ndarray
+
+
+def state_boundaries(a0, a1, a2, *, n_dof: int, speed_min, speed_max,
+                     tolerances: Tolerances = DEFAULT_TOLERANCES) -> StateBoundary:
+    """The exact flutter and divergence boundary of D systems ``A0 + U A1 + U^2 A2`` (module docstring).
+
+    Parameters
+    ----------
+    a0, a1, a2 : array_like (D, n, n)
+        Coefficient matrices [1/s], [1/m], [s/m^2] of systems of one layout: n_dof coordinates,
+        their rates, then lag states.
+    n_dof : int
+        Number of structural coordinates.
+    speed_min, speed_max : array_like (D,) or scalar
+        The envelope [m/s].
+    tolerances : Tolerances
+
+    Returns
+    -------
+    StateBoundary
+
+    Raises
+    ------
+    ValueError
+        If the systems have no reduced-time form (a structural damping that does not scale with U).
+    """
+    a0, a1, a2 = (np.asarray(a, dtype=float) for a in (a0, a1, a2))
+    count = a0.shape[0]
+    lo, hi = (np.broadcast_to(np.asarray(x, dtype=float), (count,)) for x in (speed_min, speed_max))
+    form = reduced_time_form(PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=tuple(str(i) for i in range(n_dof))))
+    if form is None:
+        raise ValueError("the batched exact boundary needs systems in reduced-time form (no structural damping)")
+    norms = [np.linalg.norm(a, axis=(-2, -1)) for a in (a0, a2)]
+    # The speed at which the terms balance, sqrt(|A0| / |A2|) [m/s], as in the per-design route.
+    balance = np.sqrt(norms[0] / np.maximum(norms[1], TINY))
+    shift = balance**-2
+    b0, b2 = _balanced(*form, shift)
+    candidates, window, undecided = _hopf_candidates(b0, b2, shift, balance, tolerances)
+    speed, frequency, undecided = _first_flutter(a0, a1, a2, candidates, window, lo, hi, undecided, tolerances)
+    divergence, singular = _divergence(b0, b2, shift, tolerances)
+    undecided = np.where((undecided == DECIDED) & singular, DIVERGENCE_PENCIL, undecided)
+    rest_values, right = np.linalg.eig(a0)
+    rest_slopes = eigenvalue_slopes(right, a1)
+    start_values = rest_values.astype(complex)
+    later = np.flatnonzero(lo > 0.0)
+    if later.size:
+        start_values[later] = np.linalg.eigvals(_matrix(a0[later], a1[later], a2[later], lo[later]))
+    bad = undecided != DECIDED
+    speed, frequency, divergence = (np.where(bad, np.nan, x) for x in (speed, frequency, divergence))
+    return StateBoundary(flutter_speed=speed, flutter_frequency=frequency, divergence_speed=divergence,
+                         rest_values=rest_values, rest_slopes=rest_slopes, start_values=start_values,
+                         undecided=undecided.astype(np.int8))
+
+
+def _balanced(b0, b2, shift):
+    """(B0, B2) under the diagonal similarity that balances B0 + shift B2 (per design).
+
+    A similarity keeps every eigenvalue and pair sum; it conditions the pencils as the per-design
+    route's ``scipy.linalg.matrix_balance`` does.
+    """
+    d = _balancing(b0 + shift[:, None, None] * b2)
+    similarity = d[:, None, :] / d[:, :, None]
+    return b0 * similarity, b2 * similarity
+
+
+def _balancing(matrix):
+    """Powers of two d (D, n) such that D^-1 A D (D = diag d) has rows and columns of balanced norms.
+
+    LAPACK's xGEBAL without permutations, vectorised over the designs: index by index, the
+    power of two f closest to sqrt(r / c) (c, r the column and row norms) scales column i by f
+    and row i by 1/f when that lowers c + r below ``BALANCE_GAIN`` of its value.
+    """
+    work = np.abs(matrix)
+    count, n = work.shape[0], work.shape[-1]
+    d = np.ones((count, n))
+    for _ in range(BALANCE_SWEEPS):
+        changed = False
+        for i in range(n):
+            c = np.sqrt(np.sum(work[:, :, i] ** 2, axis=-1))
+            r = np.sqrt(np.sum(work[:, i, :] ** 2, axis=-1))
+            usable = (c > 0.0) & (r > 0.0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = np.exp2(np.round(0.5 * np.log2(np.where(usable, r / np.where(usable, c, 1.0), 1.0))))
+            accept = usable & (c * f + r / f < BALANCE_GAIN * (c + r))
+            if not accept.any():
+                continue
+            changed = True
+            f = np.where(accept, f, 1.0)
+            d[:, i] *= f
+            work[:, :, i] *= f[:, None]
+            work[:, i, :] /= f[:, None]
+        if not changed:
+            break
+    return d
+
+
+def _solved(matrix, rhs):
+    """X = matrix^-1 rhs (D, m, k) and an estimate of the reciprocal condition number of the matrix (D,).
+
+    The estimate |rhs| / (|matrix| |X|) (Frobenius norms, one pass each) bounds 1 / kappa_F from
+    above (|X| <= |matrix^-1| |rhs|) and reaches it within a modest factor where the right-hand
+    sides excite the matrix's weakest direction, as those of a shift-and-invert step do (for a
+    shift on a simple root, u^T C_2 v != 0 for its left and right null vectors): a matrix
+    singular to working precision gives |X| of the order 1/eps and an estimate of the order eps.
+    One solve costs half the inverse that the per-design route's condition estimate (xGECON)
+    needs. A matrix singular to the last bit (a zero pivot) makes numpy refuse the whole stack:
+    those designs, found by the sign of their determinant, get NaN and 0.
+    """
+    try:
+        x = np.linalg.solve(matrix, rhs)
+    except np.linalg.LinAlgError:
+        sign, _ = np.linalg.slogdet(matrix)
+        regular = sign != 0.0
+        x = np.full(rhs.shape, np.nan)
+        if regular.any():
+            x[regular] = np.linalg.solve(matrix[regular], rhs[regular])
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        rcond = _frobenius(rhs) / (_frobenius(matrix) * _frobenius(x))
+    return x, np.where(np.isfinite(rcond), rcond, 0.0)
+
+
+def _frobenius(a):
+    """The Frobenius norm of each matrix of a stack (D,)."""
+    return np.sqrt(np.einsum("kij,kij->k", a, a))
+
+
+def _shift_solved(matrix, other, rhs, shift, tolerances: Tolerances):
+    """matrix^-1 rhs (D, m, k) for the shifted matrices ``matrix`` (D, m, m) at ``shift``, its reciprocal
+    condition estimate (:func:`_solved`) and the shift used.
+
+    The per-design route's two shifts, ``shift`` and ``-shift / 2`` (a root on one makes its
+    matrix singular): where the first is singular to working precision (``tolerances.singular``)
+    ``other(rows, theta)`` gives the matrices of those rows at the second, and the better of the
+    two is kept.
+    """
+    x, rcond = _solved(matrix, rhs)
+    used = shift.copy()
+    retry = np.flatnonzero(rcond < tolerances.singular)
+    if retry.size:
+        second = -0.5 * shift[retry]
+        x2, rcond2 = _solved(other(retry, second), rhs[retry])
+        better = rcond2 > rcond[retry]
+        pick = retry[better]
+        x[pick], rcond[pick], used[pick] = x2[better], rcond2[better], second[better]
+    return x, rcond, used
+
+
+def _hopf_candidates(b0, b2, shift, balance, tolerances: Tolerances):
+    """Real positive speeds U [m/s] at which two eigenvalues sum to zero, ascending per design (D, r), NaN-padded.
+
+    Also the relative half-width of the window about each design's candidates in which their
+    crossings are looked for (``hopf_window``, or ``hopf_window_wide`` for a pencil whose
+    reciprocal condition number is below ``ill_conditioned``), and the undecided codes.
+    """
+    n = b0.shape[-1]
+    p, q = np.tril_indices(n, -1)
+    stiff = np.flatnonzero(np.any(b2 != 0.0, axis=(0, 1)))
+    columns = np.flatnonzero(np.isin(p, stiff) | np.isin(q, stiff))
+    c2 = bialternate_sum(b2)[:, :, columns]
+    basis, independent = _kernel_complement(b2, stiff, p[columns], q[columns], tolerances)
+
+    def shifted(rows, theta):
+        return bialternate_sum(b0[rows] + theta[:, None, None] * b2[rows])
+
+    solved, rcond, used = _shift_solved(shifted(slice(None), shift), shifted, c2 @ basis, shift, tolerances)
+    regular = (rcond >= tolerances.singular) & independent
+    small = np.swapaxes(basis, -1, -2) @ solved[:, columns, :]
+    small[~regular] = 0.0
+    mu = np.linalg.eigvals(small)
+    size = np.abs(mu)
+    # U scales like sqrt(mu), so the round-off zeros of U (root_speed) are those of mu squared.
+    nonzero = size > tolerances.root_speed**2 * np.maximum(np.max(size, axis=-1, keepdims=True), TINY)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta = used[:, None] - 1.0 / np.where(nonzero, mu, 1.0)
+        real = nonzero & (np.abs(theta.imag) <= tolerances.real_speed * np.abs(theta)) & (theta.real > 0.0)
+        speeds = np.where(real, 1.0 / np.sqrt(np.where(real, theta.real, 1.0)), np.nan)
+    # The round-off of roots at U = 0, against the balance speed (as per design), and duplicates.
+    speeds = np.where(speeds > tolerances.root_speed * balance[:, None], speeds, np.nan)
+    speeds = np.sort(speeds, axis=-1)
+    repeated = np.diff(speeds, axis=-1) <= tolerances.root_speed * np.maximum(speeds[:, 1:], TINY)
+    speeds[:, 1:][repeated] = np.nan
+    window = np.where(rcond >= tolerances.ill_conditioned, tolerances.hopf_window, tolerances.hopf_window_wide)
+    undecided = np.where(regular, DECIDED, FLUTTER_PENCIL).astype(np.int8)
+    return np.sort(speeds, axis=-1), window, undecided
+
+
+def _kernel_complement(b2, stiff, p, q, tolerances: Tolerances):
+    r"""An orthonormal basis (D, r, r - k) of the complement of the known kernel of C_2 on the pairs (p, q),
+    and whether the k kernel vectors are independent (D,).
+
+    B_2 = P E_Q^T has nonzero columns only in Q (the coordinates, whose rows of B_2 are zero:
+    kinematic rows), so the bialternate sum, :math:`x\wedge y \mapsto B_2x\wedge y + x\wedge B_2y`,
+    maps every :math:`\omega_{ab} = P_a\wedge e_b + P_b\wedge e_a`, a <= b in Q, to
+    :math:`P_a\wedge P_b + P_b\wedge P_a = 0` (Cartan's lemma: these k = |Q|(|Q| + 1)/2 are the
+    whole kernel for independent columns P_a). Those exact zero eigenvalues mu = 0 are the roots
+    of the pencil at theta = infinity; computed, they are round-off of size up to 1e-10 that
+    would pass for Hopf points at U ~ 1e-5 of the balance speed. Projecting them out
+    (:math:`T = [N, N_\perp]` orthogonal makes :math:`T^T Y T` block triangular, since
+    :math:`Y N = 0`) leaves the other eigenvalues exactly as they are. Where the rows of Q in
+    B_2 are not zero the identity does not hold and the basis is the identity. Dependent kernel
+    vectors (a diagonal of their QR factor within ``singular`` of its largest: dependent stiffness
+    columns, as for a free plunge) leave a kernel this basis does not describe.
+    """
+    count, r = b2.shape[0], p.size
+    if np.any(b2[:, stiff][:, :, stiff]):
+        return np.broadcast_to(np.eye(r), (count, r, r)), np.ones(count, dtype=bool)
+    columns = b2[:, :, stiff]
+    kernel = []
+    for i, a in enumerate(stiff):
+        for j, b in enumerate(stiff[i:], start=i):
+            kernel.append(_wedge_unit(columns[:, :, i], b, p, q) + _wedge_unit(columns[:, :, j], a, p, q))
+    full, factor = np.linalg.qr(np.stack(kernel, axis=-1), mode="complete")
+    diagonal = np.abs(np.diagonal(factor, axis1=-2, axis2=-1))
+    independent = np.min(diagonal, axis=-1) > tolerances.singular * np.max(diagonal, axis=-1)
+    return full[:, :, len(kernel):], independent
+
+
+def _wedge_unit(x, b: int, p, q):
+    r"""Coefficients of :math:`x\wedge e_b` (D, r) on the pairs (p, q), p > q: x_p [q = b] - x_q [p = b]."""
+    return np.where(q == b, x[:, p], 0.0) - np.where(p == b, x[:, q], 0.0)
+
+
+def _first_flutter(a0, a1, a2, candidates, window, lo, hi, undecided, tolerances: Tolerances):
+    """(U [m/s], omega [rad/s], undecided codes) of each design's lowest destabilising Hopf point in [lo, hi].
+
+    Candidates are taken rank by rank, each design's next one only while it has none yet; those
+    outside the envelope by more than the window cannot refine into it and are skipped.
+    """
+    count = a0.shape[0]
+    reach = np.where((candidates >= lo[:, None] * (1.0 - window[:, None]))
+                     & (candidates <= hi[:, None] * (1.0 + window[:, None])), candidates, np.nan)
+    reach = np.sort(reach, axis=-1)
+    speed, frequency = np.full(count, np.nan), np.full(count, np.nan)
+    undecided = undecided.copy()
+    open_ = undecided == DECIDED
+    for rank in range(reach.shape[1]):
+        idx = np.flatnonzero(open_ & np.isfinite(reach[:, rank]))
+        if not idx.size:
+            break
+        found = _refined(a0[idx], a1[idx], a2[idx], reach[idx, rank], window[idx], tolerances)
+        u, w, direction, lost = found
+        hit = ~lost & (direction > 0) & (u >= lo[idx]) & (u <= hi[idx])
+        speed[idx[hit]], frequency[idx[hit]] = u[hit], w[hit]
+        undecided[idx[lost]] = NOT_LOCATED
+        open_[idx[hit | lost]] = False
+    return speed, frequency, undecided
+
+
+def _matrix(a0, a1, a2, u):
+    """A(u) (K, n, n) for speeds u (K,) [m/s]."""
+    u = u[:, None, None]
+    return a0 + u * a1 + (u * u) * a2
+
+
+def _refined(a0, a1, a2, u, window, tolerances: Tolerances):
+    """Each candidate u [m/s] (K,) refined to its Hopf point: (U [m/s], omega [rad/s], direction, lost).
+
+    ``direction`` is +1 / -1 / 0 as in :func:`~wingflutter.numerics.boundary._direction`, and 0
+    for a candidate that is no Hopf point: its zero-sum pair is not a complex-conjugate pair, or
+    the first Newton step from it lands outside the window (to first order its branch does not
+    cross within the window, where the per-design route brackets it: a touching point or a
+    round-off root). ``lost`` marks a candidate whose Newton iteration fails later although its
+    branch changes growth within the window (:func:`_changes_growth`).
+    """
+    count = u.size
+    matrices = _matrix(a0, a1, a2, u)
+    values, right = (x.astype(complex) for x in np.linalg.eig(matrices))
+    norms = np.linalg.norm(matrices, axis=(-2, -1))
+    target, pair = _zero_sum_pair(values, tolerances)
+    speed, frequency = u.copy(), np.full(count, np.nan)
+    direction = np.zeros(count, dtype=np.int8)
+    done = ~pair
+    branch = target.copy()
+    at = u.copy()
+    converged, far = np.zeros(count, dtype=bool), np.zeros(count, dtype=bool)
+    for step in range(MAX_NEWTON_STEPS):
+        idx = np.flatnonzero(~done)
+        if not idx.size:
+            break
+        if step:
+            matrices = _matrix(a0[idx], a1[idx], a2[idx], at[idx])
+            values[idx], right[idx] = np.linalg.eig(matrices)
+            norms[idx] = np.linalg.norm(matrices, axis=(-2, -1))
+        lam, vec = values[idx], right[idx]
+        j = np.argmin(np.abs(lam - branch[idx, None]), axis=-1)
+        slope, kappa = _slope(vec, j, a1[idx] + 2.0 * at[idx, None, None] * a2[idx])
+        root = lam[np.arange(idx.size), j]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            move = -root.real / slope.real
+        nxt = at[idx] + move
+        ok = np.isfinite(move) & (np.abs(nxt - u[idx]) <= window[idx] * u[idx])
+        # Converged: a step below tolerances.speed, or sigma within its own round-off (the bound
+        # eps |A| kappa of the per-design direction probes, round_off_margin times), where a
+        # further step only moves U by noise.
+        noise = tolerances.round_off_margin * EPS * norms[idx] * kappa
+        small = ok & ((np.abs(move) <= tolerances.speed * np.abs(at[idx])) | (np.abs(root.real) <= noise))
+        fin = idx[small]
+        speed[fin] = nxt[small]
+        frequency[fin] = np.abs((root + slope * move)[small].imag)
+        direction[fin] = _direction(lam[small], j[small], slope[small].real, at[fin], tolerances)
+        converged[fin] = True
+        if not step:
+            far[idx] = np.isfinite(move) & ~ok
+        branch[idx] = root
+        at[idx] = nxt
+        done[idx[small | ~ok]] = True
+    failed = pair & ~converged & ~far
+    lost = np.zeros(count, dtype=bool)
+    if failed.any():
+        lost[failed] = _changes_growth(a0[failed], a1[failed], a2[failed], u[failed], target[failed], window[failed],
+                                       tolerances)
+    return speed, frequency, np.where(converged, direction, 0), lost
+
+
+def _slope(right, j, rate):
+    """d lambda / dU [1/m] of eigenvalue j (K,) from the right eigenvectors (K, n, n) and A'(U) (K, n, n),
+    and the eigenvalue's condition number |w| |v| / |w v| (K,).
+
+    The left eigenvector is row j of V^-1 (so that w v = 1), from one solve with V^T.
+    """
+    k, n = right.shape[0], right.shape[-1]
+    unit = np.zeros((k, n, 1), dtype=complex)
+    unit[np.arange(k), j, 0] = 1.0
+    try:
+        left = np.linalg.solve(np.swapaxes(right, -1, -2), unit)[..., 0]
+    except np.linalg.LinAlgError:
+        left = (np.linalg.pinv(np.swapaxes(right, -1, -2)) @ unit)[..., 0]
+    v = right[np.arange(k), :, j]
+    kappa = np.linalg.norm(left, axis=-1) * np.linalg.norm(v, axis=-1)
+    return np.einsum("ki,kij,kj->k", left, rate, v), kappa
+
+
+def _zero_sum_pair(values, tolerances: Tolerances):
+    """The upper member (K,) of the pair of each row of ``values`` (K, n) closest to summing to zero,
+    and whether that pair is a complex-conjugate pair (a Hopf point), as in
+    :func:`~wingflutter.numerics.boundary._zero_sum_pair`."""
+    k, n = values.shape
+    sums = np.abs(values[:, :, None] + values[:, None, :])
+    sums[:, np.arange(n), np.arange(n)] = np.inf
+    flat = np.argmin(sums.reshape(k, -1), axis=-1)
+    i, j = np.divmod(flat, n)
+    rows = np.arange(k)
+    li, lj = values[rows, i], values[rows, j]
+    scale = eigenvalue_scale(values)[:, 0]
+    mirror = np.abs(values - np.conj(li)[:, None])
+    mirror[rows, i] = np.inf
+    pair = (np.abs(li.imag) > tolerances.real_root * scale) & (np.argmin(mirror, axis=-1) == j)
+    return np.where(li.imag > 0.0, li, lj), pair
+
+
+def _direction(values, j, slope, u, tolerances: Tolerances):
+    """+1 / -1 / 0 of :func:`~wingflutter.numerics.boundary._direction` for a damped system, per row.
+
+    0 where another oscillatory root (not the branch j, nor its conjugate) is already unstable,
+    or where the branch only touches (|d sigma/dU| U within ``probe_growth`` |lambda|_max of 0).
+    """
+    rows = np.arange(values.shape[0])
+    scale = eigenvalue_scale(values)
+    real = np.abs(values.imag) <= tolerances.real_root * scale
+    others = ~real & (np.abs(values - np.conj(values[rows, j])[:, None]) > tolerances.real_root * scale)
+    others[rows, j] = False
+    blocked = np.any(others & (values.real > tolerances.unstable * scale), axis=-1)
+    touching = np.abs(slope) * u <= tolerances.probe_growth * scale[:, 0]
+    return np.where(blocked | touching, 0, np.where(slope > 0.0, 1, -1)).astype(np.int8)
+
+
+def _changes_growth(a0, a1, a2, u, target, window, tolerances: Tolerances):
+    """Whether the branch nearest ``target`` changes growth between u (1 -+ delta) for some bracket
+    half-width delta = probe, 8 probe, ... up to the window: where the per-design route
+    (:func:`~wingflutter.numerics.boundary._polished_hopf`) would find a crossing."""
+    found = np.zeros(u.size, dtype=bool)
+    delta = tolerances.probe
+    while delta <= float(np.max(window)):
+        inside = delta <= window
+        grows = [_growing(a0, a1, a2, u * factor, target, tolerances) for factor in (1.0 - delta, 1.0 + delta)]
+        found |= inside & (grows[0] != grows[1])
+        delta *= 8.0
+    return found
+
+
+def _growing(a0, a1, a2, u, target, tolerances: Tolerances):
+    """Whether the root of A(u) nearest ``target`` grows beyond ``probe_growth`` |lambda|_max (K,)."""
+    values = np.linalg.eigvals(_matrix(a0, a1, a2, u))
+    root = values[np.arange(u.size), np.argmin(np.abs(values - target[:, None]), axis=-1)]
+    return root.real > tolerances.probe_growth * eigenvalue_scale(values)[:, 0]
+
+
+def _divergence(b0, b2, shift, tolerances: Tolerances):
+    """The lowest U > 0 [m/s] with det B(1/U^2) = 0 per design (NaN: none) and where the pencil is singular.
+
+    Roots of theta within ``root_speed`` of zero relative to the shift are the round-off of the
+    root at theta = 0 (U = infinity: an aerodynamic stiffness of lower rank than the structure's),
+    the counterpart of the per-design companion problem's infinite eigenvalues. The lowest root
+    is then shifted and inverted once more about itself (:func:`_nearest_root`): from the balance
+    shift, a root far below it (a divergence speed far above the balance speed, theta much
+    smaller than the shift) carries the cancellation of theta_s - 1/nu.
+    """
+    stiff = np.flatnonzero(np.any(b2 != 0.0, axis=(0, 1)))
+
+    def shifted(rows, theta):
+        return b0[rows] + theta[:, None, None] * b2[rows]
+
+    solved, rcond, used = _shift_solved(shifted(slice(None), shift), shifted, b2[:, :, stiff], shift, tolerances)
+    regular = rcond >= tolerances.singular
+    theta = _theta_roots(solved[:, stiff, :], used, regular, tolerances)
+    real = ((np.abs(theta.imag) <= tolerances.real_speed * np.abs(theta))
+            & (theta.real > tolerances.root_speed * np.abs(used)[:, None]))
+    # The lowest speed is the largest theta.
+    top = np.max(np.where(real, theta.real, -np.inf), axis=-1)
+    found = regular & np.isfinite(top)
+    top[found] = _nearest_root(b0[found], b2[found], stiff, top[found], tolerances)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(found, 1.0 / np.sqrt(np.where(found, top, 1.0)), np.nan), ~regular
+
+
+def _theta_roots(small, used, regular, tolerances: Tolerances):
+    """Roots theta = theta_s - 1/nu (D, |Q|) of det(B_s + (theta - theta_s) B2) = 0 from ``small`` =
+    (B_s^-1 B_2)_{Q,Q} (D, |Q|, |Q|), NaN for nu = 0 (theta infinite)."""
+    small = np.where(regular[:, None, None], small, 0.0)
+    nu = np.linalg.eigvals(small)
+    size = np.abs(nu)
+    nonzero = size > tolerances.root_speed**2 * np.maximum(np.max(size, axis=-1, keepdims=True), TINY)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(nonzero, used[:, None] - 1.0 / np.where(nonzero, nu, 1.0), np.nan)
+
+
+def _nearest_root(b0, b2, stiff, theta, tolerances: Tolerances):
+    """``theta`` (K,) moved to the root of det B(theta) = 0 nearest it: the shift-invert step about itself.
+
+    The nearest root has the largest nu. The shifted matrix is nearly singular by design (its
+    shift is nearly a root; at a divergence far above the balance speed B(theta) is also close
+    to B0, which has the zero column of a plunge without aerodynamic stiffness), which does not
+    spoil the large eigenvalue nu, as in inverse iteration; only an exactly singular matrix (a
+    zero pivot: theta is the root to the last bit) leaves theta as it is.
+    """
+    solved, _ = _solved(b0 + theta[:, None, None] * b2, b2[:, :, stiff])
+    usable = np.all(np.isfinite(solved), axis=(-2, -1))
+    small = np.where(usable[:, None, None], solved[:, stiff, :], 0.0)
+    nu = np.linalg.eigvals(small)
+    top = nu[np.arange(nu.shape[0]), np.argmax(np.abs(nu), axis=-1)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(usable & (top != 0.0), theta - (1.0 / np.where(top != 0.0, top, 1.0)).real, theta)
