@@ -230,3 +230,49 @@ def test_stacked_helpers_equal_their_single_design_forms():
     values, slopes = np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows])
     assert np.array_equal(growing_at_rest(values, slopes, PMethod().tolerances),
                           np.stack([growing_at_rest(v, d, PMethod().tolerances) for v, d in rows]))
+
+
+# Mass ratios found by bisection on the per-design exact boundary so that the first flutter region
+# of each model is a hump about 2e-4 wide (0.04 m/s at 187 m/s, under the 0.1 m/s step of the
+# default 2,501-speed grid); the other parameters are those of a wider hump found at random.
+NARROW_HUMP = {"jones": 12.414040228724481, "peters 6": 12.580063028812411}
+HUMP_SECTION = dict(frequency_ratio=1.5698189349352962, radius_of_gyration_squared=0.06786633694680656,
+                    elastic_axis=-0.89602734472205, cg_offset=0.05909270582741655)
+
+
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_a_flutter_region_between_two_grid_speeds_is_found(model):
+    """A hump mode 2e-4 wide, stable at every speed of the default grid: the batch finds its onset, as the exact boundary does.
+
+    No speed grid enters the batch: every Hopf point is an eigenvalue of the reduced pencil.
+    """
+    aero = MODELS[model]
+    hump = TypicalSection.from_nondimensional(mass_ratio=NARROW_HUMP[model], **HUMP_SECTION, semichord=1.0,
+                                              pitch_frequency=50.0, density=1.225)
+    system = aero.system(hump, 1.225)
+    onset, back = [p for p in exact_boundary(system) if p.kind == "flutter"][:2]
+    assert (onset.direction, back.direction) == (1, -1) and back.speed - onset.speed < 1e-3 * onset.speed
+    speeds = SpeedGrid().speeds()
+    lam = np.linalg.eigvals(system.matrix(speeds))
+    assert np.all(lam.real <= 1e-9 * np.max(np.abs(lam), axis=-1, keepdims=True)), "the grid sees the hump"
+    found = batch(aero, [hump], np.array([1.225]), 0.0, 250.0)
+
+    def allowed(i):
+        # Near the tangency that closes the hump the crossing is slow: Peters' is defined to 8e-6.
+        return crossing_round_off(system, onset.speed, onset.frequency)
+
+    assert_same(found.flutter_speed, [onset.speed], "hump onset", allowed)
+    assert_same(found.flutter_frequency, [onset.frequency], "hump frequency", allowed)
+
+
+def test_a_crossing_newton_cannot_reach_leaves_the_design_undecided():
+    """With no convergence test that can pass (speed = 0, no round-off margin) the branch still changes
+    growth near its candidate: the design is undecided (status ``not converged``), not given a guess."""
+    from wingflutter.core.tolerances import Tolerances
+    from wingflutter.numerics.state_batch import NOT_LOCATED
+
+    arrays = {name: np.array([getattr(section(), name)]) for name in FIELDS}
+    found = solve_state_batch(Peters(), **arrays, density=np.array([1.225]), speed_max=250.0,
+                              tolerances=Tolerances(speed=0.0, round_off_margin=0.0))
+    assert found.undecided.tolist() == [NOT_LOCATED]
+    assert found.status[0] == CODES[NOT_CONVERGED] and np.isnan(found.flutter_speed[0])

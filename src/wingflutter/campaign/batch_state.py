@@ -37,11 +37,11 @@ from wingflutter.flutter.detection import growing_at_rest
 from wingflutter.numerics.state_batch import DECIDED, state_boundaries
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
-# Designs per block: the largest arrays are the bialternate sums, n(n-1)/2 squared per design
-# (16 kB for Peters with 6 states), so 512 designs keep each under 10 MB while numpy's per-call
-# overhead (a few microseconds per call, about 300 calls per block) stays below 1 % of the
-# block's linear algebra (benchmarks/bench_state_batch.py).
-BLOCK = 512
+# Designs per block: numpy's per-call overhead (microseconds, a few hundred calls per block)
+# wants large blocks, the cache small ones; the largest arrays are the bialternate sums,
+# n(n-1)/2 squared per design (16 kB for Peters with 6 states, 17 MB per block of 1,024). Blocks
+# of 1,024 ran as fast as 2,048 and faster than 256 or 512 (processor time, Jones and Peters 6).
+BLOCK = 1024
 
 
 @dataclass(frozen=True)

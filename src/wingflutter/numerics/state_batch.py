@@ -1,41 +1,59 @@
-"""Exact flutter and divergence boundaries of many finite-state systems at once.
+r"""Exact flutter and divergence boundaries of many finite-state systems at once.
 
 The systems are D polynomial state matrices :math:`A(U) = A_0 + U A_1 + U^2 A_2` of one layout
 (the same coordinates and lag states, stacked along a leading axis of designs), such as the Jones
 and Peters typical sections of :mod:`wingflutter.aero.finite_state`. Every step is one numpy call
-over the stack; the only Python loops run over the candidates of a design (their rank) and the
-Newton iterations, never over designs.
+over the stack; the only Python loops run over the rank of a design's candidates, the Newton
+iterations and the indices of the balancing, never over designs.
 
 **Every Hopf point, no scan.** The route is that of :mod:`wingflutter.numerics.boundary`: in
 reduced time (:func:`~wingflutter.numerics.boundary.reduced_time_form`, here on the stack)
-:math:`B(\\theta) = B_0 + \\theta B_2`, :math:`\\theta = 1/U^2`, has a pair summing to zero exactly
-at the real roots of :math:`\\det(C_0 + \\theta C_2) = 0`, :math:`C_k = 2B_k \\odot I` (bialternate
-sums). With a shift :math:`\\theta_s` and :math:`C_s = C_0 + \\theta_s C_2`, the roots are
-:math:`\\theta = \\theta_s - 1/\\mu` for the eigenvalues :math:`\\mu` of the small matrix
-:math:`(C_s^{-1})_{S,:} (C_2)_{:,S}`, where S are the nonzero columns of :math:`C_2`: the index
-pairs that touch a nonzero column of :math:`B_2`, which holds the structural stiffness and so
-lives in the n_dof coordinate columns. S has 2n - 3 pairs for two degrees of freedom, 9 for
-Jones (n = 6) and 17 for Peters with 6 inflow states (n = 10), against the 123-of-276 style row
-count of the per-design route; both give the same roots (the rank of :math:`C_2` is the same).
-Every Hopf point of every design is an eigenvalue of that matrix, so a flutter region, however
-narrow, cannot fall between two speeds: there are no speeds. (A coarse eigenvalue scan over
-speeds cannot promise this; it also costs more: one 10 x 10 eigenvalue problem per speed against
-one 17 x 17 problem per design, ``benchmarks/bench_state_batch.py``.)
+:math:`B(\theta) = B_0 + \theta B_2`, :math:`\theta = 1/U^2`, has a pair summing to zero exactly
+at the real roots of :math:`\det(C_0 + \theta C_2) = 0`, :math:`C_k = 2B_k \odot I` (bialternate
+sums). :math:`B_2` (the structural stiffness) has nonzero columns only in the set Q of the n_dof
+coordinates, so :math:`C_2` has nonzero columns only in the set S of index pairs touching Q
+(2n - 3 pairs for two degrees of freedom: 9 for Jones, n = 6; 17 for Peters with 6 inflow
+states, n = 10). With a shift :math:`\theta_s` and :math:`C_s = C_0 + \theta_s C_2`, the roots
+are :math:`\theta = \theta_s - 1/\mu` for the nonzero eigenvalues :math:`\mu` of
+:math:`Y = (C_s^{-1})_{S,:} (C_2)_{:,S}`. :math:`C_2` restricted to S has a kernel known in
+closed form (:func:`_kernel_complement`, Cartan's lemma: 3 vectors for two degrees of freedom)
+whose exact zeros :math:`\mu` are computed as round-off up to 5e-10 of the largest, which passed
+for Hopf points at 1e-8 to 1e-3 of the balance speed in random designs (one to two per design,
+each costing a refinement); projecting that kernel out leaves the other
+eigenvalues exactly and a matrix of 2n - 6 (6 for Jones, 14 for Peters 6). Every Hopf point of
+every design is an eigenvalue of that matrix, so a flutter region, however narrow, cannot fall
+between two speeds: no speed grid enters. A coarse scan over speeds (one ``eigvals`` over
+designs x speeds) could bracket only the regions wider than its step, and costs more: 16
+speeds of 10 x 10 eigenvalue problems are more processor time per Peters design than this whole
+kernel (``benchmarks/bench_state_batch.py``).
 
 **Refinement.** Each real positive candidate in the envelope, in ascending order, is checked as
 :func:`~wingflutter.numerics.boundary._polished_hopf` checks it (the pair of A(U) closest to
 summing to zero must be a complex-conjugate pair; its upper member is the branch) and refined by
-Newton's method on :math:`\\sigma(U) = \\mathrm{Re}\\,\\lambda(U)` of that branch, with the exact
-derivative :math:`d\\lambda/dU = w^H A'(U) v / w^H v` (left and right eigenvectors), to a step
-below ``tolerances.speed`` relative. Its direction is the rule of
-:func:`~wingflutter.numerics.boundary._direction`. The first candidate that destabilises
-inside [speed_min, speed_max] is the design's exact flutter speed; later candidates are looked at
-only for the designs still undecided, rank by rank.
+Newton's method on :math:`\sigma(U) = \mathrm{Re}\,\lambda(U)` of that branch, with the exact
+derivative :math:`d\lambda/dU = w^H A'(U) v / w^H v` (left and right eigenvectors): until a step
+is below ``tolerances.speed`` (2**-40) relative, or :math:`\sigma` is within
+``round_off_margin`` times its round-off bound :math:`\epsilon\|A\|\kappa` (that of the
+per-design direction probes), where a further step moves U by noise only. A first step that
+leaves the candidate's window (``hopf_window``, 1e-3 relative, or ``hopf_window_wide`` where the
+pencil's reciprocal condition number is below ``ill_conditioned``: the per-design brackets) means
+that to first order the branch does not cross near the candidate (a touching point). The
+direction is the rule of :func:`~wingflutter.numerics.boundary._direction` (``real_root``,
+``unstable``, ``probe_growth``). The first candidate that destabilises inside [speed_min,
+speed_max] is the design's exact flutter speed; later candidates are refined only for the designs
+still without one, rank by rank.
 
-**Divergence.** det A(U) = 0 is :math:`\\det B(\\theta) = 0`; :math:`B_2` has nonzero columns only
-in the set Q of coordinate columns, so with :math:`B_s = B_0 + \\theta_s B_2` the roots are
-:math:`\\theta = \\theta_s - 1/\\nu` for the eigenvalues of the |Q| x |Q| matrix
-:math:`(B_s^{-1} B_2)_{Q,Q}`. The lowest positive U is the divergence speed, at any speed.
+**Divergence.** det A(U) = 0 is :math:`\det B(\theta) = 0`; with :math:`B_s = B_0 + \theta_s B_2`
+its roots are :math:`\theta = \theta_s - 1/\nu` for the eigenvalues of the |Q| x |Q| matrix
+:math:`(B_s^{-1} B_2)_{Q,Q}`, the lowest positive U then shifted and inverted about itself once
+(a divergence far above the balance speed is otherwise left with the cancellation of
+:math:`\theta_s - 1/\nu`). The lowest positive U is the divergence speed, at any speed.
+
+**Tolerances** are those of the per-design route (:class:`~wingflutter.core.tolerances.Tolerances`)
+for the same decisions: ``root_speed`` squared on mu and ``root_speed`` on U against the balance
+speed (the round-off of roots at U = 0), ``real_speed`` (a real root), ``root_speed`` (duplicate
+roots; the round-off of the divergence root at theta = 0), ``singular`` (a shifted matrix
+singular to working precision: the other shift), ``ill_conditioned`` (the wider window).
 
 **What the caller decides.** The eigenvalues and their derivatives at U = 0 (the p-method's
 instability from U -> 0+, :func:`~wingflutter.flutter.detection.growing_at_rest`) and the
@@ -45,8 +63,8 @@ caller, which applies the p-method's rules.
 **Undecided designs** get a reason code (:data:`UNDECIDED`) and NaN results, never a guess: a
 shifted pencil singular to working precision at both shifts, a structural stiffness with
 dependent columns (a free plunge, k_h = 0: det A(U) vanishes at every speed and the kernel of
-:math:`C_2` is not the generic one), or a candidate whose branch changes growth near it but whose
-crossing Newton's method could not locate (a nearly tangent crossing).
+:math:`C_2` is not the generic one), or a candidate whose Newton iteration fails after its first
+step although its branch changes growth within the window (a nearly tangent crossing).
 """
 
 from __future__ import annotations
@@ -71,9 +89,12 @@ DECIDED, FLUTTER_PENCIL, DIVERGENCE_PENCIL, NOT_LOCATED = (np.int8(i) for i in r
 # window of an ill-conditioned pencil (1/8), and a branch that has not converged by then is not
 # approaching a simple crossing.
 MAX_NEWTON_STEPS = 8
-# Diagonal balancing by powers of two (LAPACK's xGEBAL without permutations) converges in a few
-# sweeps; ten is a cap, not a tolerance: more sweeps change the scaling by less than a factor 2.
-BALANCE_SWEEPS = 10
+# Diagonal balancing by powers of two (LAPACK's xGEBAL without permutations): three sweeps reach
+# the scaling of ten on random Jones and Peters sections with b, omega_alpha and rho varied over
+# a decade or more (the same condition numbers of the shifted bialternate matrix to the first
+# percentile); a sweep that changes nothing ends it earlier. A cap, not a tolerance: the scaling
+# only conditions the pencils.
+BALANCE_SWEEPS = 3
 # xGEBAL accepts a new scaling of a row and column when it reduces their norms' sum below this
 # fraction of its old value (LAPACK's FACTOR).
 BALANCE_GAIN = 0.95
