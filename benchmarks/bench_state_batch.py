@@ -6,8 +6,9 @@ prints, per model:
 
 * designs per second of :func:`wingflutter.campaign.batch_state.solve_state_batch` in one process
   (wall time, and the process's CPU time, which other programs on a busy machine inflate less),
-  and in two worker processes, each solving half of the designs (the target is >= 10,000
-  designs/s on 2 cores);
+  and in two worker processes, each solving half of the designs: wall time, and the larger of
+  the two workers' CPU times, which is the wall time when each has a core to itself (the target
+  is >= 10,000 designs/s on 2 cores);
 * designs per second of the per-design loop: ``analyze(section, aero, method=PMethod())`` with
   the default 2,501-speed grid, and the per-design exact boundary alone
   (:func:`~wingflutter.numerics.boundary.exact_boundary` of the assembled system), on a few
@@ -87,16 +88,18 @@ def single(name: str, designs: dict, repeats: int) -> tuple[float, float]:
     return min(r[0] for r in runs), min(r[1] for r in runs)
 
 
-def two_workers(name: str, designs: dict, pool: ProcessPoolExecutor, repeats: int) -> float:
-    """Best wall seconds of the batch split over the pool's two worker processes (already started and warm)."""
+def two_workers(name: str, designs: dict, pool: ProcessPoolExecutor, repeats: int) -> tuple[float, float]:
+    """Best wall seconds of the batch split over the pool's two worker processes (already started and
+    warm), and the best of the larger of the two workers' CPU seconds (the wall time with a core each)."""
     n = designs["semichord"].size
     halves = [(name, part(designs, slice(0, n // 2))), (name, part(designs, slice(n // 2, n)))]
-    best = math.inf
+    best, best_cpu = math.inf, math.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
-        list(pool.map(solve, halves))
+        runs = list(pool.map(solve, halves))
         best = min(best, time.perf_counter() - t0)
-    return best
+        best_cpu = min(best_cpu, max(cpu for _, cpu in runs))
+    return best, best_cpu
 
 
 def section_of(designs: dict, i: int) -> TypicalSection:
@@ -170,12 +173,13 @@ def main() -> None:
         for name in MODELS:
             solve((name, part(designs, slice(0, 64))))
             wall, cpu = single(name, designs, args.repeat)
-            pair = two_workers(name, designs, pool, args.repeat)
+            pair, pair_cpu = two_workers(name, designs, pool, args.repeat)
             loop = per_design(name, designs, args.few)
             batch_few = solve_state_batch(MODELS[name], **part(designs, slice(0, args.few)), speed_max=SPEED_MAX)
             print(f"\n{name}")
             print(f"  batch, 1 process      : {n / wall:10.0f} designs/s wall, {n / cpu:10.0f} designs/s CPU")
-            print(f"  batch, 2 processes    : {n / pair:10.0f} designs/s wall   (target >= 10,000)")
+            print(f"  batch, 2 processes    : {n / pair:10.0f} designs/s wall, {n / pair_cpu:10.0f} designs/s with a core each"
+                  "   (target >= 10,000)")
             print(f"  per design, analyze   : {1.0 / loop['analyze']:10.1f} designs/s CPU (2,501 speeds, exact boundary, notes)")
             print(f"  per design, exact only: {1.0 / loop['exact']:10.1f} designs/s CPU")
             print(f"  ratio batch (1 process, CPU) / analyze loop   : {loop['analyze'] * n / cpu:10.0f}")
