@@ -123,19 +123,29 @@ def _solve_block(aero, b, m, i_a, a, x_a, kh, ka, rho, lo, hi, *, tolerances: To
     a0, a1, a2 = aero.matrices(mass=section_mass_matrix(m, i_a, b, x_a), stiffness=section_stiffness_matrix(kh, ka),
                                semichord=b, elastic_axis=a, density=rho)
     found = state_boundaries(a0, a1, a2, n_dof=2, speed_min=lo, speed_max=hi, tolerances=tolerances)
-    decided = found.undecided == DECIDED
-    from_zero = decided & np.any(growing_at_rest(found.rest_values, found.rest_slopes, tolerances), axis=-1)
-    speed, omega = found.flutter_speed.copy(), found.flutter_frequency.copy()
-    start = decided & ~from_zero & (lo > 0.0) & ~(speed <= lo)
-    unstable = is_unstable(found.start_values, tolerances) & ~is_real_root(found.start_values, tolerances)
-    start &= np.any(unstable, axis=-1)
-    speed[start], omega[start] = lo[start], _fastest(found.start_values, np.where(unstable, found.start_values.real, -math.inf))[start]
-    rates = np.where(growing_at_rest(found.rest_values, found.rest_slopes, tolerances), found.rest_slopes.real, -math.inf)
-    oscillatory = ~is_real_root(found.rest_values, tolerances)
-    speed[from_zero], omega[from_zero] = 0.0, _fastest(found.rest_values, np.where(oscillatory, rates, -math.inf))[from_zero]
+    speed, omega, from_zero = _p_method_point(found, lo, tolerances)
+    status = status_codes(speed, found.divergence_speed, hi, from_zero, converged=found.undecided == DECIDED)
     return {"flutter_speed": speed, "flutter_frequency": omega, "exact_flutter_speed": found.flutter_speed,
-            "divergence_speed": found.divergence_speed, "status": status_codes(speed, found.divergence_speed, hi, from_zero, decided),
-            "unstable_from_zero": from_zero, "undecided": found.undecided}
+            "divergence_speed": found.divergence_speed, "status": status, "unstable_from_zero": from_zero,
+            "undecided": found.undecided}
+
+
+def _p_method_point(found, lo, tolerances: Tolerances):
+    """U_F [m/s], omega_F [rad/s] and the instability from rest of each design by the p-method's rules (module docstring)."""
+    decided = found.undecided == DECIDED
+    grows = growing_at_rest(found.rest_values, found.rest_slopes, tolerances)
+    from_zero = decided & np.any(grows, axis=-1)
+    speed, omega = found.flutter_speed.copy(), found.flutter_frequency.copy()
+    # speed_min > 0 inside an unstable region, below any exact flutter point: U_F = speed_min.
+    unstable = is_unstable(found.start_values, tolerances) & ~is_real_root(found.start_values, tolerances)
+    start = decided & ~from_zero & (lo > 0.0) & ~(speed <= lo) & np.any(unstable, axis=-1)
+    speed[start] = lo[start]
+    omega[start] = _fastest(found.start_values, np.where(unstable, found.start_values.real, -math.inf))[start]
+    # Unstable from U -> 0+: U_F = 0 at the still-air frequency of the oscillatory root whose damping grows fastest.
+    rates = np.where(grows & ~is_real_root(found.rest_values, tolerances), found.rest_slopes.real, -math.inf)
+    speed[from_zero] = 0.0
+    omega[from_zero] = _fastest(found.rest_values, rates)[from_zero]
+    return speed, omega, from_zero
 
 
 def _fastest(values, growth):

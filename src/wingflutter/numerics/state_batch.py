@@ -419,9 +419,9 @@ def _refined(a0, a1, a2, u, window, tolerances: Tolerances):
             move = -root.real / slope.real
         nxt = at[idx] + move
         ok = np.isfinite(move) & (np.abs(nxt - u[idx]) <= window[idx] * u[idx])
-        # Converged: a step below tolerances.speed, or sigma within its own round-off (the bound
-        # eps |A| kappa of the per-design direction probes, round_off_margin times), where a
-        # further step only moves U by noise.
+        # Converged: a step below tolerances.speed, or sigma within round_off_margin times its own
+        # round-off bound eps |A| kappa (that of the per-design direction probes, with the
+        # Frobenius norm, which bounds their 2-norm), where a further step only moves U by noise.
         noise = tolerances.round_off_margin * EPS * norms[idx] * kappa
         small = ok & ((np.abs(move) <= tolerances.speed * np.abs(at[idx])) | (np.abs(root.real) <= noise))
         fin = idx[small]
