@@ -40,7 +40,7 @@ def test_the_peters_instruction_gives_a_valid_sweep():
     data = tomllib.loads(TEXT)
     data["aero"] = _commented_block()["aero"]
     definition = sweep_from_dict(data)
-    assert definition.model == "peters" and not definition.vectorised and definition.size == 1875
+    assert definition.model == "peters" and definition.vectorised and definition.size == 1875
     table = compute_chunk(definition, 0, 2)
     assert set(table["status"]) <= set(STATUSES) - {INVALID}
 

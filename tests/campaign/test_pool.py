@@ -29,9 +29,9 @@ SWEEP = case_toml(speed_max=250.0, speed_step=1.0) + """
 "section.mass_ratio" = {start = 5.0, stop = 80.0, num = 12, scale = "log"}
 "section.cg_offset" = [-0.1, 0.1, 0.3]
 """
-# Analysed design by design (Theodorsen p-k, a fraction of a second each): slow enough chunks to
+# Analysed design by design (Theodorsen p-k with a method option, a fraction of a second each): slow enough chunks to
 # interrupt a run before, and between, the chunk files.
-SLOW_SWEEP = case_toml(speed_max=250.0, speed_step=1.0, aero='[aero]\nmodel = "theodorsen"\n') + """
+SLOW_SWEEP = case_toml(speed_max=250.0, speed_step=1.0, aero='[aero]\nmodel = "theodorsen"\ntolerance = 1e-9\n') + """
 [sweep]
 "section.mass_ratio" = [10.0, 20.0, 30.0, 40.0]
 "section.cg_offset" = [0.0, 0.1]

@@ -24,8 +24,8 @@ SWEEP = case_toml(speed_max=250.0, speed_step=1.0) + """
 "section.mass_ratio" = {start = 5.0, stop = 80.0, num = 12}
 "section.cg_offset" = [-0.1, 0.1, 0.3]
 """
-# Analysed design by design (Theodorsen p-k), on worker processes: a sweep with chunks to write.
-SLOW = case_toml(speed_max=250.0, speed_step=1.0, aero='[aero]\nmodel = "theodorsen"\n') + """
+# Analysed design by design (Theodorsen p-k with a method option), on worker processes: a sweep with chunks to write.
+SLOW = case_toml(speed_max=250.0, speed_step=1.0, aero='[aero]\nmodel = "theodorsen"\ntolerance = 1e-9\n') + """
 [sweep]
 "section.mass_ratio" = [10.0, 20.0, 30.0, 40.0]
 "section.cg_offset" = [0.0, 0.1]

@@ -53,7 +53,11 @@ def same(a, b) -> bool:
     return (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)) or a == b
 
 
-@pytest.mark.parametrize("aero", [{"model": "peters"}, {"model": "theodorsen"}])
+# A method other than the model's default, or a method option, keeps a sweep off the batches.
+PETERS_PK, THEODORSEN_PK = {"model": "peters", "method": "pk"}, {"model": "theodorsen", "tolerance": 1e-9}
+
+
+@pytest.mark.parametrize("aero", [PETERS_PK, THEODORSEN_PK])
 def test_per_design_sweep_equals_analyze_exactly(aero):
     d = definition(aero)
     assert not d.vectorised
@@ -77,14 +81,14 @@ def test_per_design_sweep_equals_analyze_exactly(aero):
 def test_low_mass_ratio_pk_designs_converge_or_go_aperiodic():
     # Low mass ratio: the heavily damped plunge root has no oscillatory p-k root at high speed. It is
     # reported as aperiodic (real roots at k -> 0, NASTRAN's convention), never "not converged".
-    table = compute_chunk(definition({"model": "theodorsen"}), 0, 12)
+    table = compute_chunk(definition(THEODORSEN_PK), 0, 12)
     assert not (table["status"] == "not converged").any()
     assert not table["notes"].str.contains("unconverged").any()
     assert table["notes"].str.contains("aperiodic roots").any()
 
 
 def test_chunked_run_equals_one_chunk(tmp_path):
-    d = definition({"model": "peters"})
+    d = definition(PETERS_PK)
     whole = compute_chunk(d, 0, d.size)
     summary = run_sweep(d, tmp_path / "out", chunk_size=5, local=True)
     pd.testing.assert_frame_equal(read_results(summary.table), whole, check_index_type=False)
@@ -98,7 +102,7 @@ speed_max = 150.0
 speed_step = 2.0
 [aero]
 model = "peters"
-method = "p"
+method = "pk"
 [sweep]
 "section.mass_ratio" = [5.0, 20.0, 60.0]
 "section.cg_offset" = [-0.1, 0.1, 0.3, 0.6]

@@ -20,8 +20,8 @@ names, then ``flutter_speed`` [m/s], ``flutter_frequency_hz`` [Hz], ``mechanism`
 (``hard``/``soft``/``none``, empty for invalid designs), ``divergence_speed`` [m/s] and
 ``status`` (:mod:`wingflutter.campaign.status`: ``flutter``, ``unstable from zero``,
 ``no flutter in envelope``, ``divergence first``, ``not converged``, ``invalid input: <message>``).
-Missing speeds are NaN. Sweeps analysed design by design (Theodorsen, Jones, Peters, with any
-method; wings; flight conditions, structural damping, a required damping level, an envelope:
+Missing speeds are NaN. Sweeps analysed design by design (Theodorsen, Jones, Peters with a
+method other than their default; wings; flight conditions, structural damping, a required damping level, an envelope:
 :mod:`wingflutter.campaign.flight_keys`) add a last column ``notes``: the notes of each result,
 e.g. where a p-k iteration did not converge (empty when there are none); with
 ``aero.required_damping`` in the base case a ``required_damping_speed`` [m/s] column, and with an
@@ -45,13 +45,14 @@ import numpy as np
 
 from wingflutter.core.validate import InputError, positive_int
 from wingflutter.campaign import status as statuses
-from wingflutter.campaign.batch import MECHANISMS, solve_batch
+from wingflutter.campaign.batch import MECHANISMS
 # analyse_one and design_status are this module's API too (benchmarks, tests).
 from wingflutter.campaign.per_design import (CLEARANCE_COLUMNS, RESULT_COLUMNS, TEXT_COLUMNS,  # noqa: F401
                                              analyse_designs, analyse_one, design_status)
 from wingflutter.campaign.store import (MANIFEST_NAME, ChunkInvalid, ChunkRecord, ChunkStore, Manifest,
                                         ManifestUnreadable, frame_to_parquet_bytes, lock_folder, read_manifest,
                                         records_of, verified_records)
+from wingflutter.campaign.section_batch import UNSTEADY_MODELS, solve_chunk
 from wingflutter.campaign.sweep_def import SweepDefinition, design_arrays
 from wingflutter.io.case import case_from_dict
 from wingflutter.io.tempfiles import create_beside, remove_temporaries
@@ -74,9 +75,10 @@ PLACEHOLDER = dict(semichord=1.0, mass_per_span=1.0, pitch_inertia=1.0, elastic_
 
 
 def default_chunk_size(definition: SweepDefinition) -> int:
-    """Designs per chunk when none is given: 100,000 (vectorised boundary), or for a per-design
-    analysis 50, or fewer in a sweep of under 64 x 50 designs: size // 64, at least 1."""
-    if definition.vectorised:
+    """Designs per chunk when none is given: 100,000 (vectorised steady boundary), or for a per-design
+    analysis and an unsteady batch (whose flutter designs are classified one by one) 50, or fewer
+    in a sweep of under 64 x 50 designs: size // 64, at least 1."""
+    if definition.vectorised and definition.model not in UNSTEADY_MODELS:
         return DEFAULT_CHUNK_SIZE
     return max(1, min(DEFAULT_PER_DESIGN_CHUNK_SIZE, definition.size // PER_DESIGN_MIN_CHUNKS))
 
@@ -106,8 +108,9 @@ def _messages(definition: SweepDefinition, start: int, bad: np.ndarray) -> dict[
 def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
     """Results of chunk ``index`` as a :class:`pandas.DataFrame` (see the module docstring).
 
-    A section's steady and quasi-steady models use the exact vectorised boundary; every other
-    model, and every wing (``[wing]`` base case), is analysed design by design
+    A section sweep with :attr:`~SweepDefinition.vectorised` uses the batched exact boundary of
+    its model (:func:`~wingflutter.campaign.section_batch.solve_chunk`); every other sweep, and
+    every wing (``[wing]`` base case), is analysed design by design
     (:func:`analyse_designs`). Pure and deterministic: recomputing a chunk gives an identical
     table (chunk tasks are idempotent, so a task retried after a worker death changes nothing).
     """
@@ -129,7 +132,7 @@ def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
     bad[list(messages)] = True
     if messages:
         arrays = {k: np.where(bad, PLACEHOLDER[k], v) for k, v in arrays.items()}
-    res = solve_batch(model=definition.model, apparent_mass=definition.apparent_mass, **arrays)
+    res = solve_chunk(definition, arrays, start)
     status = statuses.status_names(res.status)
     mechanism = np.asarray(MECHANISMS, dtype=object)[res.mechanism]
     speed, freq_hz, div = res.flutter_speed, res.flutter_frequency / (2.0 * math.pi), res.divergence_speed

@@ -34,12 +34,12 @@ envelope every design is cleared over); the flight-condition, damping and envelo
 (``flow.altitude``, ``structure.damping``, ``aero.mach``, ``envelope.dive_speed_eas``, ...) and
 their conflicts are those of :mod:`wingflutter.campaign.flight_keys`.
 
-A section's steady and quasi-steady models are solved for a whole chunk at once by the exact
-vectorised boundary (:mod:`wingflutter.campaign.batch`); every other model and method of a case
-file (Theodorsen, Jones, Peters; p, p-k, k), every wing, and every sweep that sets what that
-boundary cannot represent (a flight condition, structural damping, a required damping level, an
-envelope) is analysed design by design inside each chunk (:mod:`wingflutter.campaign.per_design`),
-chunks still running in parallel.
+A section's models are solved for a whole chunk at once by their batched exact boundaries
+(:mod:`wingflutter.campaign.section_batch`: steady and quasi-steady, and Theodorsen, Jones and
+Peters by their default method); another method or method option, every wing, and every sweep
+that sets what those boundaries cannot represent (a flight condition, structural damping, a
+required damping level, an envelope) is analysed design by design inside each chunk
+(:mod:`wingflutter.campaign.per_design`), chunks still running in parallel.
 """
 
 from __future__ import annotations
@@ -55,8 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wingflutter.core.validate import InputError
-from wingflutter.campaign import flight_keys, planform_designs, wing_designs
-from wingflutter.campaign.batch import MODELS
+from wingflutter.campaign import flight_keys, planform_designs, section_batch, wing_designs
 from wingflutter.io.case import (AERO_KEYS, FLOW_KEYS, FLOW_NAME_KEYS, SECTION_KEYS, aero_from_table, case_from_dict, check_keys,
                                  check_tables, parse_toml, read_text)
 from wingflutter.io.key_labels import key_label
@@ -136,12 +135,12 @@ class SweepDefinition:
 
     @property
     def vectorised(self) -> bool:
-        """True when the model has the exact vectorised boundary of :mod:`wingflutter.campaign.batch`
-        (a section's steady or quasi-steady model in air given by its density, incompressible,
-        undamped, for the g = 0 crossing); wings, and the sweeps of
+        """True when a section's model is solved in batches (:func:`wingflutter.campaign.section_batch.batched`:
+        steady, quasi-steady, and Theodorsen, Jones, Peters by their default method) in air given
+        by its density, incompressible, undamped, for the g = 0 crossing; wings, and the sweeps of
         :func:`~wingflutter.campaign.flight_keys.per_design_reasons` (a flight condition, structural
         damping, a required damping level, an envelope), are analysed design by design."""
-        return (self.model in MODELS and wing_designs.WHERE not in self.base
+        return (section_batch.batched(self.model, self.base, self.keys) and wing_designs.WHERE not in self.base
                 and not flight_keys.per_design_reasons(self.base, self.keys, self.axes))
 
     @property
