@@ -69,7 +69,7 @@ from wingflutter.aero.theodorsen_function import JONES, theodorsen
 from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.state_space import PolynomialSystem, second_order_matrices, second_order_system
 from wingflutter.structure.damping import hysteretic_damping, viscous_damping
-from wingflutter.structure.wing import ModalMatrices, project_section_matrix
+from wingflutter.structure.wing import ModalMatrices, node_projection
 
 TIP_LOSS_LAWS = ("none", "elliptic")
 
@@ -110,23 +110,26 @@ def tip_loss_factor(law: str, y, semi_span: float) -> np.ndarray:
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class StripMatrices:
-    """Generalised strip-theory matrices of a wing (loads on the left-hand side).
+    """Generalised strip-theory matrices of a wing, or of a stack of wings (leading axes ``...``),
+    loads on the left-hand side.
 
     Attributes
     ----------
-    modal : ModalMatrices
+    modal : ModalMatrices or StackedModal
         The structural reduction (quadrature, shapes, M and K).
-    apparent_mass : ndarray (n, n)
+    apparent_mass : ndarray (..., n, n)
         :math:`\\int\\Psi^T M_{nc}\\Psi` [kg, kg m, kg m^2].
-    noncirculatory_damping : ndarray (n, n)
+    noncirculatory_damping : ndarray (..., n, n)
         :math:`\\int\\Psi^T C_{nc}\\Psi` (multiplies :math:`U\\dot q`).
-    circulatory_damping, circulatory_stiffness : ndarray (n_q, n, n)
+    circulatory_damping, circulatory_stiffness : ndarray (..., n_q, n, n)
         Per-node contributions :math:`w_q f_q \\Psi_q^T C_c \\Psi_q` and
         :math:`w_q f_q \\Psi_q^T K_c \\Psi_q` (f the tip-loss factor), so that the sums over nodes
         are the quasi-steady matrices and Theodorsen's C(k) can weight each node.
-    semichord : ndarray (n_q,)
+    semichord : ndarray (..., n_q)
         b(y) [m] at the nodes.
-    lift_slope : float
+    reference_semichord : float or ndarray (...)
+        b_ref [m].
+    lift_slope : float or ndarray (...)
         The lift slope used [1/rad] (after any finite-span correction).
     """
 
@@ -136,12 +139,18 @@ class StripMatrices:
     circulatory_damping: np.ndarray
     circulatory_stiffness: np.ndarray
     semichord: np.ndarray
-    lift_slope: float
+    reference_semichord: np.ndarray | float
+    lift_slope: np.ndarray | float
 
 
-def _node_projection(modal: ModalMatrices, section: np.ndarray) -> np.ndarray:
-    psi = modal.modal_matrix(modal.quadrature_y)
-    return np.einsum("q,qai,qab,qbk->qik", modal.quadrature_w, psi, section, psi)
+def _density(density) -> np.ndarray | float:
+    """rho [kg/m^3]: a positive number, or positive values, one per design of a stack."""
+    if np.ndim(density) == 0:
+        return positive("density", density)
+    rho = np.asarray(density, dtype=float)
+    if not np.all(np.isfinite(rho) & (rho > 0.0)):
+        raise InputError(f"density must be positive and finite for every design, got {density!r}")
+    return rho
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,44 +191,49 @@ class StripModel(Compressible, AeroModel):
 
     def effective_lift_slope(self, wing) -> float:
         """Lift slope [1/rad] of the strips: the section's at the reference Mach number
-        (:attr:`circulatory_lift_slope`), then Helmbold's value for the wing's AR with ``finite_span``."""
+        (:attr:`circulatory_lift_slope`), then Helmbold's value for the wing's AR with ``finite_span``
+        (one value per design of a stack)."""
         if self.finite_span:
-            return helmbold_lift_slope(self.circulatory_lift_slope, wing.planform.aspect_ratio)
+            return helmbold_lift_slope(self.circulatory_lift_slope, wing.aspect_ratio)
         return self.circulatory_lift_slope
 
-    def strip_matrices(self, wing, density: float, *, apparent_mass: bool = True) -> StripMatrices:
+    def strip_matrices(self, wing, density, *, apparent_mass: bool = True) -> StripMatrices:
         """Project the section matrices of every strip onto the assumed modes.
 
         Parameters
         ----------
-        wing : Wing
-            The wing (planform, section layout, modes).
-        density : float
-            rho [kg/m^3].
+        wing : Wing or WingStack
+            The wing (planform, section layout, modes), or a stack of wings of one layout
+            (:mod:`wingflutter.structure.wing_stack`), whose matrices get a leading axis of designs.
+        density : float or array_like
+            rho [kg/m^3] (one per design of a stack, or one for all).
         apparent_mass : bool
             Include the non-circulatory terms (otherwise they are zero).
         """
-        rho = positive("density", density)
-        modal = wing.modal()
-        y = modal.quadrature_y
-        b = wing.local_semichord(y)
-        a = wing.elastic_axis_at(y)
+        rho = _density(density)
+        layout = wing.strip_layout()
+        modal = layout.modal
+        b, a = layout.semichord, layout.elastic_axis
         cla = self.effective_lift_slope(wing)
-        c_c, k_c = circulatory_matrices(b, a, rho, cla)
-        loss = tip_loss_factor(self.tip_loss, y, wing.semi_span)[:, None, None]
+        rho_q, cla_q = np.asarray(rho)[..., None], np.asarray(cla)[..., None]
+        c_c, k_c = circulatory_matrices(b, a, rho_q, cla_q)
+        loss = tip_loss_factor(self.tip_loss, layout.eta, 1.0)[:, None, None]
+        w, psi = modal.quadrature_w, modal.node_shapes
+        lead = np.broadcast_shapes(b.shape[:-1], np.shape(rho), np.shape(cla))
         n = modal.n_dof
         if apparent_mass:
-            m_nc, c_nc = apparent_mass_matrices(b, a, rho)
-            m_gen, c_gen = project_section_matrix(modal, m_nc), project_section_matrix(modal, c_nc)
+            m_nc, c_nc = apparent_mass_matrices(b, a, rho_q)
+            m_gen, c_gen = (node_projection(w, psi, x).sum(axis=-3) for x in (m_nc, c_nc))
         else:
-            m_gen = c_gen = np.zeros((n, n))
+            m_gen = c_gen = np.zeros(lead + (n, n))
         return StripMatrices(
             modal=modal,
             apparent_mass=m_gen,
             noncirculatory_damping=c_gen,
-            circulatory_damping=_node_projection(modal, loss * c_c),
-            circulatory_stiffness=_node_projection(modal, loss * k_c),
+            circulatory_damping=node_projection(w, psi, loss * c_c),
+            circulatory_stiffness=node_projection(w, psi, loss * k_c),
             semichord=b,
+            reference_semichord=layout.reference_semichord,
             lift_slope=cla,
         )
 
@@ -235,6 +249,93 @@ class StripModel(Compressible, AeroModel):
 def _dof_scale(wing) -> np.ndarray:
     b_ref = wing.reference_semichord()
     return np.concatenate([np.full(wing.bending_modes, 1.0 / b_ref), np.ones(wing.torsion_modes)])
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class StripTerms:
+    """The loads of a strip model in the form shared by its state-space system and its Q(k).
+
+    For one wing, or a stack of wings of one layout (leading axes ``...``). The strips are
+    gathered into G groups of one circulation function each (a uniform wing: one group); the
+    left-hand-side loads of harmonic motion at :math:`\\kappa = \\omega/U` [1/m] are
+
+    .. math::
+
+        U^2\\left[-\\kappa^2 M_{nc} + i\\kappa C_{nc}
+            + \\sum_g C(\\kappa b_g)\\,(K_g + i\\kappa C_g)\\right] q.
+
+    Attributes
+    ----------
+    mass, stiffness : ndarray (..., n, n)
+        Structural M and K.
+    apparent_mass, noncirculatory_damping : ndarray (..., n, n)
+        M_nc and C_nc.
+    circulatory_damping, circulatory_stiffness : ndarray (..., G, n, n)
+        C_g and K_g of each group.
+    group_semichord : ndarray (..., G)
+        b_g [m], the semichord of each group's C(k) (and lag poles).
+    reference_semichord : float or ndarray (...)
+        b_ref [m] of the reduced frequency k = omega b_ref / U.
+    circulation : callable
+        C(k) [-] of the section reduced frequency k [-] (any shape; complex, same shape).
+    dof_names : tuple of str
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    apparent_mass: np.ndarray
+    noncirculatory_damping: np.ndarray
+    circulatory_damping: np.ndarray
+    circulatory_stiffness: np.ndarray
+    group_semichord: np.ndarray
+    reference_semichord: np.ndarray | float
+    circulation: object
+    dof_names: tuple[str, ...]
+
+    def aero(self, k, density):
+        """Q(k) of :mod:`wingflutter.core.frequency_domain` for one wing: shape ``k.shape + (n, n)``."""
+        k = np.asarray(k, dtype=float)
+        b_ref = float(self.reference_semichord)
+        kappa = (k / b_ref)[..., None, None]
+        c = self.circulation(k[..., None] * (self.group_semichord / b_ref))
+        circ = (np.einsum("...g,gij->...ij", c, self.circulatory_stiffness + 0j)
+                + 1j * kappa * np.einsum("...g,gij->...ij", c, self.circulatory_damping + 0j))
+        return (-2.0 / float(density)) * (-(kappa**2) * self.apparent_mass + 1j * kappa * self.noncirculatory_damping + circ)
+
+
+def _terms(s: StripMatrices, onehot, group_semichord, circulation, *, rates: bool = True) -> StripTerms:
+    """:class:`StripTerms` of the strip matrices ``s`` with the nodes gathered by ``onehot`` (..., G, n_q)."""
+    circ_d = np.einsum("...gq,...qij->...gij", onehot, s.circulatory_damping)
+    circ_k = np.einsum("...gq,...qij->...gij", onehot, s.circulatory_stiffness)
+    return StripTerms(mass=s.modal.mass, stiffness=s.modal.stiffness, apparent_mass=s.apparent_mass,
+                      noncirculatory_damping=s.noncirculatory_damping,
+                      circulatory_damping=circ_d if rates else np.zeros_like(circ_d), circulatory_stiffness=circ_k,
+                      group_semichord=group_semichord, reference_semichord=s.reference_semichord,
+                      circulation=circulation, dof_names=s.modal.dof_names)
+
+
+def _one_group(s: StripMatrices):
+    """Every node in one group, of the reference semichord."""
+    nq = s.semichord.shape[-1]
+    lead = np.shape(s.semichord)[:-1]
+    return np.ones(lead + (1, nq)), np.broadcast_to(np.asarray(s.reference_semichord, dtype=float), lead)[..., None]
+
+
+def _unit_circulation(k):
+    return np.ones(np.shape(k), dtype=complex)
+
+
+def _frequency_domain(wing, density, terms: StripTerms) -> FrequencyDomainSystem:
+    return FrequencyDomainSystem(
+        mass=np.array(terms.mass),
+        stiffness=np.array(terms.stiffness),
+        aero=lambda k: terms.aero(k, density),
+        reference_length=float(terms.reference_semichord),
+        density=float(density),
+        dof_names=terms.dof_names,
+        dof_scale=_dof_scale(wing),
+        hysteretic_damping=hysteretic_damping(wing),
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -262,32 +363,42 @@ class StripQuasiSteady(StripModel):
     def _include(self) -> tuple[bool, bool]:
         return self.apparent_mass, True
 
-    def system(self, wing, density: float) -> PolynomialSystem:
-        """p-method system :math:`(M + M_a)\\ddot q + U C_a\\dot q + (K + U^2 K_a) q = 0`."""
+    def strip_terms(self, wing, density) -> StripTerms:
+        """The model's loads (:class:`StripTerms`, one group with C = 1) of a wing or a stack."""
         apparent, rate = self._include()
         s = self.strip_matrices(wing, density, apparent_mass=apparent)
-        damping = s.noncirculatory_damping + s.circulatory_damping.sum(axis=0)
-        if not rate:
-            damping = np.zeros_like(damping)
+        onehot, b_g = _one_group(s)
+        return _terms(s, onehot, b_g, _unit_circulation, rates=rate)
+
+    def state_matrices(self, wing, density, *, structural_damping=None):
+        """A0, A1, A2 of :meth:`system`, for a wing or a stack (leading axes; no structural damping)."""
+        return _second_order(self.strip_terms(wing, density), structural_damping)
+
+    def system(self, wing, density: float) -> PolynomialSystem:
+        """p-method system :math:`(M + M_a)\\ddot q + U C_a\\dot q + (K + U^2 K_a) q = 0`."""
+        t = self.strip_terms(wing, density)
         return second_order_system(
-            mass=s.modal.mass + s.apparent_mass,
-            damping=damping,
-            stiffness=s.modal.stiffness,
-            aero_stiffness=s.circulatory_stiffness.sum(axis=0),
-            dof_names=s.modal.dof_names,
+            mass=t.mass + t.apparent_mass,
+            damping=t.noncirculatory_damping + t.circulatory_damping.sum(axis=-3),
+            stiffness=t.stiffness,
+            aero_stiffness=t.circulatory_stiffness.sum(axis=-3),
+            dof_names=t.dof_names,
             dof_scale=_dof_scale(wing),
             structural_damping=viscous_damping(wing),
         )
 
     def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
         """The same loads as Q(k) for harmonic motion (C = 1), for the p-k and k methods."""
-        apparent, rate = self._include()
-        s = self.strip_matrices(wing, density, apparent_mass=apparent)
-        circ_d = s.circulatory_damping.sum(axis=0) if rate else np.zeros_like(s.apparent_mass)
-        return _frequency_domain(wing, density, s, lambda k: np.ones(np.shape(k) + (1,)), circ_d[None], s.circulatory_stiffness.sum(axis=0)[None])
+        return _frequency_domain(wing, density, self.strip_terms(wing, density))
 
     def _options(self) -> dict:
         return {**super()._options(), "apparent_mass": self.apparent_mass}
+
+
+def _second_order(t: StripTerms, structural_damping=None):
+    """A0, A1, A2 of the quasi-steady system of the terms ``t`` (C = 1, one group)."""
+    return second_order_matrices(t.mass + t.apparent_mass, t.noncirculatory_damping + t.circulatory_damping.sum(axis=-3),
+                                 t.stiffness, t.circulatory_stiffness.sum(axis=-3), structural_damping=structural_damping)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -321,40 +432,54 @@ class StripTheodorsen(StripModel):
         groups, inverse = np.unique(np.round(s.semichord / b_ref, 12), return_inverse=True)
         onehot = np.zeros((groups.size, s.semichord.size))
         onehot[inverse, np.arange(s.semichord.size)] = 1.0
-        circ_d = np.einsum("gq,qij->gij", onehot, s.circulatory_damping)
-        circ_k = np.einsum("gq,qij->gij", onehot, s.circulatory_stiffness)
-        ratio = groups
-
-        def circulation(k):
-            return theodorsen(np.asarray(k, dtype=float)[..., None] * ratio)
-
-        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
+        return _frequency_domain(wing, density, _terms(s, onehot, groups * b_ref, theodorsen))
 
 
-def semichord_groups(semichord: np.ndarray, b_ref: float, max_groups: int) -> tuple[np.ndarray, np.ndarray]:
-    """Group strips by semichord for the finite-state lag poles.
+def semichord_groups(semichord, b_ref, max_groups: int) -> tuple[np.ndarray, np.ndarray]:
+    """Group strips by semichord for the finite-state lag poles (leading axes: a stack of wings).
 
     Strips of equal semichord (to 1e-12 relative) form one group each when there are at most
     ``max_groups`` distinct values (exact: a uniform wing has one group); otherwise the range
-    of b is split into ``max_groups`` equal bins, each represented by its mean semichord.
+    of b is split into ``max_groups`` equal bins, each represented by its mean semichord, and
+    the empty bins are dropped. The wings of a stack must come to the same number of groups.
+
+    Parameters
+    ----------
+    semichord : array_like
+        b at the nodes [m], shape ``(..., n_q)``.
+    b_ref : array_like
+        b_ref [m], shape ``(...)``.
+    max_groups : int
 
     Returns
     -------
-    b_group : ndarray (G,)
-        Representative semichord of each group [m].
-    onehot : ndarray (G, n_q)
+    b_group : ndarray (..., G)
+        Representative semichord of each group [m], ascending.
+    onehot : ndarray (..., G, n_q)
         Membership of every quadrature node.
     """
     b = np.asarray(semichord, dtype=float)
-    keys, inverse = np.unique(np.round(b / b_ref, 12), return_inverse=True)
-    if keys.size > max_groups:
-        edges = np.linspace(b.min(), b.max(), max_groups + 1)
-        inverse = np.clip(np.searchsorted(edges, b, side="right") - 1, 0, max_groups - 1)
-        used, inverse = np.unique(inverse, return_inverse=True)
-        keys = used
-    onehot = np.zeros((keys.size, b.size))
-    onehot[inverse, np.arange(b.size)] = 1.0
-    return onehot @ b / onehot.sum(axis=1), onehot
+    keys = np.round(b / np.asarray(b_ref, dtype=float)[..., None], 12)
+    order = np.argsort(keys, axis=-1, kind="stable")
+    ranked = np.take_along_axis(keys, order, axis=-1)
+    distinct = 1 + np.count_nonzero(np.diff(ranked, axis=-1) != 0.0, axis=-1)
+    if np.all(distinct <= max_groups):
+        new = np.concatenate([np.zeros(ranked.shape[:-1] + (1,), dtype=int), (np.diff(ranked, axis=-1) != 0.0).astype(int)],
+                             axis=-1)
+        inverse = np.empty_like(order)
+        np.put_along_axis(inverse, order, np.cumsum(new, axis=-1), axis=-1)
+        count = distinct
+    else:
+        edges = np.linspace(b.min(axis=-1), b.max(axis=-1), max_groups + 1, axis=-1)
+        bins = np.clip(np.count_nonzero(edges[..., None, :] <= b[..., :, None], axis=-1) - 1, 0, max_groups - 1)
+        used = np.any(bins[..., None, :] == np.arange(max_groups)[:, None], axis=-1)
+        inverse = np.take_along_axis(np.cumsum(used, axis=-1) - 1, bins, axis=-1)
+        count = used.sum(axis=-1)
+    count = np.unique(count)
+    if count.size != 1:
+        raise InputError(f"the wings of a stack must come to one number of semichord groups, got {count.tolist()}")
+    onehot = (inverse[..., None, :] == np.arange(int(count[0]))[:, None]).astype(float)
+    return (onehot @ b[..., None])[..., 0] / onehot.sum(axis=-1), onehot
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -375,26 +500,29 @@ class _GroupedStripModel(StripModel):
         if isinstance(groups, bool) or not isinstance(groups, int) or not 1 <= groups <= 64:
             raise InputError(f"semichord_groups must be a whole number in [1, 64], got {groups!r}")
 
-    def _grouped(self, wing, density):
+    def strip_terms(self, wing, density) -> StripTerms:
+        """The model's loads (:class:`StripTerms`, one group per semichord group) of a wing or a stack."""
         s = self.strip_matrices(wing, density, apparent_mass=True)
-        b_g, onehot = semichord_groups(s.semichord, wing.reference_semichord(), self.semichord_groups)
-        circ_d = np.einsum("gq,qij->gij", onehot, s.circulatory_damping)
-        circ_k = np.einsum("gq,qij->gij", onehot, s.circulatory_stiffness)
-        return s, b_g, circ_d, circ_k
+        b_g, onehot = semichord_groups(s.semichord, s.reference_semichord, self.semichord_groups)
+        return _terms(s, onehot, b_g, self._section_circulation)
 
     def _section_circulation(self, k):
         """The model's rational C(k) [-] of the section reduced frequency k [-]."""
         raise NotImplementedError
 
+    def state_matrices(self, wing, density, *, structural_damping=None):
+        """A0, A1, A2 of :meth:`system`, for a wing or a stack (leading axes)."""
+        raise NotImplementedError
+
+    def system(self, wing, density: float) -> PolynomialSystem:
+        """p-method system, x = [q, qdot, lag states] (class equations)."""
+        a0, a1, a2 = self.state_matrices(wing, density, structural_damping=viscous_damping(wing))
+        return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=wing.modal().dof_names, second_order=None,
+                                dof_scale=_dof_scale(wing))
+
     def frequency_domain(self, wing, density: float) -> FrequencyDomainSystem:
         """Q(k) with the model's C(k b_g / b_ref) per semichord group (module equation)."""
-        s, b_g, circ_d, circ_k = self._grouped(wing, density)
-        ratio = b_g / wing.reference_semichord()
-
-        def circulation(k):
-            return self._section_circulation(np.asarray(k, dtype=float)[..., None] * ratio)
-
-        return _frequency_domain(wing, density, s, circulation, circ_d, circ_k)
+        return _frequency_domain(wing, density, self.strip_terms(wing, density))
 
     def _options(self) -> dict:
         return {**super()._options(), "semichord_groups": self.semichord_groups}
@@ -434,28 +562,38 @@ class StripJones(_GroupedStripModel):
     def _section_circulation(self, k):
         return JONES.circulation(k)
 
-    def system(self, wing, density: float) -> PolynomialSystem:
-        """p-method system, x = [q, qdot, Y_(g,i)] (class equations)."""
-        s, b_g, circ_d, circ_k = self._grouped(wing, density)
+    def state_matrices(self, wing, density, *, structural_damping=None):
+        """A0, A1, A2 of the p-method system, x = [q, qdot, Y_(g,i)] (class equations), leading axes broadcast."""
+        t = self.strip_terms(wing, density)
         lag = JONES.lag_state_matrices()
         beta, gain, phi0 = -np.diag(lag.state), lag.output, lag.feedthrough
-        n, groups, poles = s.modal.n_dof, b_g.size, beta.size
-        mass = s.modal.mass + s.apparent_mass
-        a0, a1, a2 = second_order_matrices(mass, s.noncirculatory_damping + phi0 * circ_d.sum(axis=0), s.modal.stiffness,
-                                           phi0 * circ_k.sum(axis=0), lag_states=n * groups * poles,
-                                           structural_damping=viscous_damping(wing))
+        n, groups, poles = t.mass.shape[-1], t.group_semichord.shape[-1], beta.size
+        mass = t.mass + t.apparent_mass
+        a0, a1, a2 = second_order_matrices(mass, t.noncirculatory_damping + phi0 * t.circulatory_damping.sum(axis=-3),
+                                           t.stiffness, phi0 * t.circulatory_stiffness.sum(axis=-3),
+                                           lag_states=n * groups * poles, structural_damping=structural_damping)
         minv = np.linalg.inv(mass)
         q, qd = slice(0, n), slice(n, 2 * n)
         for g in range(groups):
+            inverse_b = 1.0 / t.group_semichord[..., g, None, None]
             for i in range(poles):
                 start = 2 * n + n * (g * poles + i)
                 y = slice(start, start + n)
-                a2[qd, y] = -gain[i] * minv
-                a0[y, qd] = circ_d[g] / b_g[g]
-                a1[y, q] = circ_k[g] / b_g[g]
-                a1[y, y] = -beta[i] / b_g[g] * np.eye(n)
-        return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=s.modal.dof_names, second_order=None, dof_scale=_dof_scale(wing))
+                a2[..., qd, y] = -gain[i] * minv
+                a0[..., y, qd] = t.circulatory_damping[..., g, :, :] * inverse_b
+                a1[..., y, q] = t.circulatory_stiffness[..., g, :, :] * inverse_b
+                a1[..., y, y] = -beta[i] * inverse_b * np.eye(n)
+        return a0, a1, a2
 
+
+def _kron_row(x, v):
+    """kron(x, v[None, :]) over the last two axes of x (..., n, m): shape (..., n, m N)."""
+    return (x[..., :, :, None] * v).reshape(x.shape[:-1] + (x.shape[-1] * v.size,))
+
+
+def _kron_column(x, v):
+    """kron(x, v[:, None]) over the last two axes of x (..., n, m): shape (..., n N, m)."""
+    return (x[..., :, None, :] * v[:, None]).reshape(x.shape[:-2] + (x.shape[-2] * v.size, x.shape[-1]))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -502,54 +640,35 @@ ho b_j e_j)\lambda_j^T`:
     def _section_circulation(self, k):
         return peters_circulation(k, self.states)
 
-    def system(self, wing, density: float) -> PolynomialSystem:
-        """p-method system, x = [q, qdot, Lambda_(g, k, m)] (class equations)."""
-        s, b_g, circ_d, circ_k = self._grouped(wing, density)
+    def state_matrices(self, wing, density, *, structural_damping=None):
+        """A0, A1, A2 of the p-method system, x = [q, qdot, Lambda_(g, k, m)] (class equations), leading axes broadcast."""
+        t = self.strip_terms(wing, density)
         big_a, b_p, c_p, _ = peters_matrices(self.states)
         a_inv = np.linalg.inv(big_a)
         gain = a_inv @ c_p
-        n, groups, big_n = s.modal.n_dof, b_g.size, self.states
-        mass = s.modal.mass + s.apparent_mass
-        a0, a1, a2 = second_order_matrices(mass, s.noncirculatory_damping + circ_d.sum(axis=0), s.modal.stiffness,
-                                           circ_k.sum(axis=0), lag_states=n * groups * big_n,
-                                           structural_damping=viscous_damping(wing))
+        n, groups, big_n = t.mass.shape[-1], t.group_semichord.shape[-1], self.states
+        mass = t.mass + t.apparent_mass
+        a0, a1, a2 = second_order_matrices(mass, t.noncirculatory_damping + t.circulatory_damping.sum(axis=-3), t.stiffness,
+                                           t.circulatory_stiffness.sum(axis=-3), lag_states=n * groups * big_n,
+                                           structural_damping=structural_damping)
         minv = np.linalg.inv(mass)
-        qd, z = slice(n, 2 * n), slice(2 * n, a0.shape[0])
+        qd, z = slice(n, 2 * n), slice(2 * n, a0.shape[-1])
         # State (g, k, m) at 2n + (g n + k) N + m: inflow m of coordinate k's projection in group g.
-        a1[qd, z] = 0.5 * np.tile(np.kron(minv, b_p[None, :]), (1, groups))
-        rows = np.concatenate([np.kron(circ_d[g], gain[:, None]) for g in range(groups)])
+        a1[..., qd, z] = 0.5 * np.concatenate([_kron_row(minv, b_p)] * groups, axis=-1)
+        rows = np.concatenate([_kron_column(t.circulatory_damping[..., g, :, :], gain) for g in range(groups)], axis=-2)
         for coefficient in (a0, a1, a2):
-            coefficient[z] += rows @ coefficient[qd]
-        a1[z, qd] += np.concatenate([np.kron(circ_k[g], gain[:, None]) for g in range(groups)])
-        a1[z, z] -= np.kron(np.diag(1.0 / b_g), np.kron(np.eye(n), a_inv))
-        return PolynomialSystem(a0=a0, a1=a1, a2=a2, dof_names=s.modal.dof_names, second_order=None, dof_scale=_dof_scale(wing))
+            coefficient[..., z, :] += rows @ coefficient[..., qd, :]
+        a1[..., z, qd] += np.concatenate([_kron_column(t.circulatory_stiffness[..., g, :, :], gain) for g in range(groups)],
+                                         axis=-2)
+        block = np.kron(np.eye(n), a_inv)
+        size = n * big_n
+        for g in range(groups):
+            zg = slice(2 * n + g * size, 2 * n + (g + 1) * size)
+            a1[..., zg, zg] -= block / t.group_semichord[..., g, None, None]
+        return a0, a1, a2
 
     def _options(self) -> dict:
         return {**super()._options(), "states": self.states}
-
-
-def _frequency_domain(wing, density, s: StripMatrices, circulation, circ_d, circ_k) -> FrequencyDomainSystem:
-    b_ref = wing.reference_semichord()
-    scale = -2.0 / float(density)
-    m_nc, c_nc = s.apparent_mass, s.noncirculatory_damping
-
-    def aero(k):
-        k = np.asarray(k, dtype=float)
-        kappa = (k / b_ref)[..., None, None]
-        c = circulation(k)
-        circ = np.einsum("...g,gij->...ij", c, circ_k + 0j) + 1j * kappa * np.einsum("...g,gij->...ij", c, circ_d + 0j)
-        return scale * (-(kappa**2) * m_nc + 1j * kappa * c_nc + circ)
-
-    return FrequencyDomainSystem(
-        mass=np.array(s.modal.mass),
-        stiffness=np.array(s.modal.stiffness),
-        aero=aero,
-        reference_length=b_ref,
-        density=float(density),
-        dof_names=s.modal.dof_names,
-        dof_scale=_dof_scale(wing),
-        hysteretic_damping=hysteretic_damping(wing),
-    )
 
 
 __all__ = [
@@ -558,6 +677,7 @@ __all__ = [
     "StripPeters",
     "StripQuasiSteady",
     "StripSteady",
+    "StripTerms",
     "StripTheodorsen",
     "TIP_LOSS_LAWS",
     "helmbold_lift_slope",

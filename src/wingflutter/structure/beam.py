@@ -46,6 +46,7 @@ number can be evaluated to round-off accuracy.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -82,13 +83,17 @@ def bending_roots(n_modes: int) -> np.ndarray:
     :math:`(2i - 1)\\pi / 2`; it is found with Brent's method on that bracket, using the
     equivalent bounded form :math:`\\cos x + \\operatorname{sech} x = 0`.
     """
-    n_modes = positive_int("n_modes", n_modes)
-    roots = np.empty(n_modes)
-    for i in range(1, n_modes + 1):
-        roots[i - 1] = brentq(
-            _frequency_function, (i - 1) * math.pi, i * math.pi, xtol=1e-15, rtol=4 * np.finfo(float).eps
-        )
-    return roots
+    return np.array(_bending_roots(positive_int("n_modes", n_modes)))
+
+
+@functools.lru_cache(maxsize=None)
+def _bending_roots(n_modes: int) -> tuple[float, ...]:
+    # Cached: every reduction of a wing needs the same few roots, and Brent's method costs more
+    # than the rest of a shape evaluation.
+    return tuple(
+        brentq(_frequency_function, (i - 1) * math.pi, i * math.pi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        for i in range(1, n_modes + 1)
+    )
 
 
 def _check_span(y, length: float) -> np.ndarray:
@@ -211,9 +216,18 @@ def gauss_points(length: float, n: int) -> tuple[np.ndarray, np.ndarray]:
         :math:`\\int_0^L f\\,dy \\approx \\sum_q w_q f(y_q)`.
     """
     length = positive("length", length)
-    n = positive_int("n", n)
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = _legendre(positive_int("n", n))
     return 0.5 * length * (x + 1.0), 0.5 * length * w
+
+
+@functools.lru_cache(maxsize=None)
+def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    # Cached (read-only): numpy's leggauss refines its nodes by Newton steps, a cost every
+    # reduction of a wing would otherwise pay again.
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = False
+    w.flags.writeable = False
+    return x, w
 
 
 __all__ = ["bending_roots", "bending_shapes", "gauss_points", "torsion_shapes"]

@@ -297,6 +297,11 @@ class ModalMatrices:
         """theta_j or its derivative at ``y`` [m]; shape ``(n_t,) + y.shape``, [1/m^derivative]."""
         return torsion_shapes(y, self.structure.semi_span, self.torsion_modes, derivative=derivative)
 
+    @property
+    def node_shapes(self) -> np.ndarray:
+        """Psi at the quadrature nodes, shape ``(n_q, 2, n)`` (:meth:`modal_matrix`)."""
+        return self.modal_matrix(self.quadrature_y)
+
     def modal_matrix(self, y) -> np.ndarray:
         """Psi(y), mapping q to the section motion [w, theta] at ``y`` [m].
 
@@ -324,6 +329,17 @@ def default_quadrature_points(bending_modes: int, torsion_modes: int) -> int:
     return 2 * max(bending_modes, torsion_modes, 1) + 24
 
 
+def panel_quadrature_points(panels: int, bending_modes: int, torsion_modes: int) -> int:
+    """Gauss nodes per panel of a wing whose properties split the span into ``panels`` panels.
+
+    One panel takes :func:`default_quadrature_points`; with many panels (tabulated properties)
+    the count per panel is reduced so that the total stays near the single-panel count: the mode
+    products are smooth on each short panel, and the strip aerodynamics is evaluated at every node.
+    """
+    total = default_quadrature_points(bending_modes, torsion_modes)
+    return max(6, -(-total // panels) + 2) if panels > 1 else total
+
+
 def modal_matrices(
     structure: WingStructure,
     bending_modes: int,
@@ -348,7 +364,8 @@ def modal_matrices(
     Returns
     -------
     ModalMatrices
-        M and K of the module equations, with the sampled shapes and quadrature used.
+        M and K of the module equations (by :func:`rayleigh_ritz`, the reduction of a stack of
+        wings too), with the sampled shapes and quadrature used.
     """
     if not isinstance(structure, WingStructure):
         raise InputError(f"structure must be a WingStructure, got {structure!r}")
@@ -359,54 +376,142 @@ def modal_matrices(
     nq = default_quadrature_points(nb, nt) if quadrature_points is None else positive_int(
         "quadrature_points", quadrature_points
     )
-    y, w = _panel_quadrature(structure.breakpoints, nq)
     length = structure.semi_span
-    phi = bending_shapes(y, length, nb)
-    phi2 = bending_shapes(y, length, nb, derivative=2)
-    tht = torsion_shapes(y, length, nt)
-    tht1 = torsion_shapes(y, length, nt, derivative=1)
+    eta, eta_w = relative_quadrature(structure.breakpoints / length, nq)
+    shapes = RelativeShapes.at(eta, nb, nt)
+    y = length * eta
     p = structure.properties(y)
-
-    zeros = np.zeros((nb, nt))
-    mass = np.block(
-        [
-            [weighted_gram(p.mass_per_span, phi, phi, w), weighted_gram(p.static_unbalance, phi, tht, w)],
-            [weighted_gram(p.static_unbalance, tht, phi, w), weighted_gram(p.pitch_inertia, tht, tht, w)],
-        ]
-    )
-    stiffness = np.block(
-        [
-            [weighted_gram(p.bending_stiffness, phi2, phi2, w), zeros],
-            [zeros.T, weighted_gram(p.torsional_stiffness, tht1, tht1, w)],
-        ]
-    )
-    # Quadrature round-off leaves asymmetry at the 1e-16 level; eigh reads one triangle anyway.
-    mass = 0.5 * (mass + mass.T)
-    stiffness = 0.5 * (stiffness + stiffness.T)
-    names = tuple(f"bending {i}" for i in range(1, nb + 1)) + tuple(f"torsion {j}" for j in range(1, nt + 1))
+    mass, stiffness = rayleigh_ritz(length, eta_w, shapes, mass_per_span=p.mass_per_span,
+                                    static_unbalance=p.static_unbalance, pitch_inertia=p.pitch_inertia,
+                                    bending_stiffness=p.bending_stiffness, torsional_stiffness=p.torsional_stiffness)
     return ModalMatrices(
         structure=structure,
         bending_modes=nb,
         torsion_modes=nt,
-        dof_names=names,
+        dof_names=dof_names(nb, nt),
         mass=_readonly(mass),
         stiffness=_readonly(stiffness),
         quadrature_y=_readonly(y),
-        quadrature_w=_readonly(w),
-        bending=_readonly(phi),
-        bending_d2=_readonly(phi2),
-        torsion=_readonly(tht),
-        torsion_d1=_readonly(tht1),
+        quadrature_w=_readonly(length * eta_w),
+        bending=_readonly(shapes.bending),
+        bending_d2=_readonly(shapes.bending_d2 / length**2),
+        torsion=_readonly(shapes.torsion),
+        torsion_d1=_readonly(shapes.torsion_d1 / length),
     )
 
 
-def _panel_quadrature(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+def dof_names(bending_modes: int, torsion_modes: int) -> tuple[str, ...]:
+    """``("bending 1", ..., "torsion 1", ...)``: the generalised coordinates of the reduction."""
+    return (tuple(f"bending {i}" for i in range(1, bending_modes + 1))
+            + tuple(f"torsion {j}" for j in range(1, torsion_modes + 1)))
+
+
+def relative_quadrature(edges, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on ``[0, 1]`` split into panels at ``edges``.
+
+    Parameters
+    ----------
+    edges : array_like
+        Panel edges eta = y / L [-], ascending from 0 to 1.
+    n : int
+        Nodes per panel.
+
+    Returns
+    -------
+    eta, weights : numpy.ndarray
+        Nodes eta [-] and weights [-] (summing to 1), shape ``(panels * n,)``; the nodes of a wing
+        of semi-span L are ``L eta`` [m] with weights ``L weights`` [m].
+    """
+    edges = np.asarray(edges, dtype=float)
     ys, ws = [], []
     for a, b in zip(edges[:-1], edges[1:]):
         y, w = gauss_points(b - a, n)
         ys.append(a + y)
         ws.append(w)
     return np.concatenate(ys), np.concatenate(ws)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class RelativeShapes:
+    """The assumed modes at relative span stations eta = y / L [-], shared by every semi-span.
+
+    A clamped-free eigenfunction of span L is a function of eta alone, so its derivatives in y
+    are those in eta divided by :math:`L^n`.
+
+    Attributes
+    ----------
+    bending, bending_d2 : numpy.ndarray
+        phi_i and d^2 phi_i / d eta^2 [-], shape ``(n_b, n_q)``.
+    torsion, torsion_d1 : numpy.ndarray
+        theta_j and d theta_j / d eta [-], shape ``(n_t, n_q)``.
+    """
+
+    bending: np.ndarray
+    bending_d2: np.ndarray
+    torsion: np.ndarray
+    torsion_d1: np.ndarray
+
+    @classmethod
+    def at(cls, eta, bending_modes: int, torsion_modes: int) -> "RelativeShapes":
+        """The shapes of ``bending_modes`` and ``torsion_modes`` assumed modes at ``eta`` [-]."""
+        return cls(bending=bending_shapes(eta, 1.0, bending_modes), bending_d2=bending_shapes(eta, 1.0, bending_modes, derivative=2),
+                   torsion=torsion_shapes(eta, 1.0, torsion_modes), torsion_d1=torsion_shapes(eta, 1.0, torsion_modes, derivative=1))
+
+    def modal_matrix(self) -> np.ndarray:
+        """Psi at the stations, shape ``(n_q, 2, n)`` (:meth:`ModalMatrices.modal_matrix`)."""
+        nb, nq = self.bending.shape
+        psi = np.zeros((nq, 2, nb + self.torsion.shape[0]))
+        psi[:, 0, :nb] = self.bending.T
+        psi[:, 1, nb:] = self.torsion.T
+        return psi
+
+
+def rayleigh_ritz(semi_span, weights, shapes: RelativeShapes, *, mass_per_span, static_unbalance, pitch_inertia,
+                  bending_stiffness, torsional_stiffness) -> tuple[np.ndarray, np.ndarray]:
+    """M and K of the module equations for one wing or a stack of wings (leading axes broadcast).
+
+    Parameters
+    ----------
+    semi_span : array_like
+        L [m], shape ``(...)``.
+    weights : array_like
+        Relative quadrature weights [-] (:func:`relative_quadrature`), shape ``(n_q,)``.
+    shapes : RelativeShapes
+        The assumed modes at the relative nodes.
+    mass_per_span, static_unbalance, pitch_inertia, bending_stiffness, torsional_stiffness : array_like
+        m [kg/m], S_alpha [kg m/m], I_alpha [kg m^2/m], EI [N m^2] and GJ [N m^2] at the nodes
+        ``L eta``, shape ``(..., n_q)``.
+
+    Returns
+    -------
+    mass, stiffness : numpy.ndarray
+        Shape ``(..., n, n)``, symmetric.
+    """
+    length = np.asarray(semi_span, dtype=float)[..., None]
+    w = length * np.asarray(weights, dtype=float)
+    phi, tht = shapes.bending, shapes.torsion
+
+    def gram(f, a, b):
+        return np.einsum("...q,iq,kq->...ik", f * w, a, b)
+
+    lead = np.broadcast_shapes(w.shape[:-1], *(np.shape(x)[:-1] for x in (mass_per_span, static_unbalance, pitch_inertia,
+                                                                          bending_stiffness, torsional_stiffness)))
+    coupling = np.broadcast_to(gram(static_unbalance, phi, tht), lead + (phi.shape[0], tht.shape[0]))
+    mass = _blocks(gram(mass_per_span, phi, phi), coupling, gram(pitch_inertia, tht, tht), lead)
+    # d/dy = (1/L) d/d eta: EI phi''^2 carries L^-4 and GJ theta'^2 carries L^-2.
+    stiffness = _blocks(gram(bending_stiffness / length**4, shapes.bending_d2, shapes.bending_d2),
+                        np.zeros(coupling.shape), gram(torsional_stiffness / length**2, shapes.torsion_d1, shapes.torsion_d1),
+                        lead)
+    # Quadrature round-off leaves asymmetry at the 1e-16 level; eigh reads one triangle anyway.
+    return 0.5 * (mass + np.swapaxes(mass, -1, -2)), 0.5 * (stiffness + np.swapaxes(stiffness, -1, -2))
+
+
+def _blocks(top_left, top_right, bottom_right, lead) -> np.ndarray:
+    """``[[A, B], [B^T, C]]`` over the last two axes, the leading ones broadcast to ``lead``."""
+    a = np.broadcast_to(top_left, lead + top_left.shape[-2:])
+    c = np.broadcast_to(bottom_right, lead + bottom_right.shape[-2:])
+    b = np.broadcast_to(top_right, lead + top_right.shape[-2:])
+    return np.concatenate([np.concatenate([a, b], axis=-1), np.concatenate([np.swapaxes(b, -1, -2), c], axis=-1)], axis=-2)
 
 
 def weighted_gram(weight_values, shapes_a, shapes_b, w) -> np.ndarray:
@@ -426,7 +531,8 @@ def weighted_gram(weight_values, shapes_a, shapes_b, w) -> np.ndarray:
     shapes_b : array_like
         b_k at the nodes, shape ``(n_b, n_q)``.
     w : array_like
-        Quadrature weights [m], shape ``(n_q,)``.
+        Quadrature weights [m], shape ``(n_q,)``, or ``(..., n_q)`` for a stack of wings (leading
+        axes broadcast with those of ``weight_values``).
 
     Returns
     -------
@@ -437,9 +543,9 @@ def weighted_gram(weight_values, shapes_a, shapes_b, w) -> np.ndarray:
     a = np.asarray(shapes_a)
     b = np.asarray(shapes_b)
     w = np.asarray(w, dtype=float)
-    if a.ndim != 2 or b.ndim != 2 or w.ndim != 1 or not (a.shape[1] == b.shape[1] == w.size == f.shape[-1]):
+    if a.ndim != 2 or b.ndim != 2 or w.ndim < 1 or not (a.shape[1] == b.shape[1] == w.shape[-1] == f.shape[-1]):
         raise InputError(
-            "weighted_gram needs shapes_a (n_a, n_q), shapes_b (n_b, n_q), w (n_q,) and weight_values "
+            "weighted_gram needs shapes_a (n_a, n_q), shapes_b (n_b, n_q), w (..., n_q) and weight_values "
             f"(..., n_q) with one n_q; got {a.shape}, {b.shape}, {w.shape} and {f.shape}"
         )
     return np.einsum("...q,iq,kq->...ik", f * w, a, b)
@@ -545,11 +651,62 @@ def project_section_matrix(modal: ModalMatrices, section_matrix) -> np.ndarray:
         Shape ``(..., n, n)``.
     """
     a = np.asarray(section_matrix(modal.quadrature_y) if callable(section_matrix) else section_matrix)
-    nq = modal.quadrature_y.size
+    nq = modal.quadrature_y.shape[-1]
     if a.ndim < 3 or a.shape[-3:] != (nq, 2, 2):
         raise InputError(f"section_matrix must have shape (..., {nq}, 2, 2), got {a.shape}")
-    psi = modal.modal_matrix(modal.quadrature_y)
-    return np.einsum("q,qai,...qab,qbk->...ik", modal.quadrature_w, psi, a, psi)
+    return node_projection(modal.quadrature_w, modal.node_shapes, a).sum(axis=-3)
+
+
+def node_projection(weights, shapes, section) -> np.ndarray:
+    """Per-node terms :math:`w_q \\Psi_q^T A_q \\Psi_q` of the projection of section matrices.
+
+    Parameters
+    ----------
+    weights : array_like
+        Quadrature weights [m], shape ``(..., n_q)`` (leading axes: a stack of wings).
+    shapes : array_like
+        Psi at the nodes, shape ``(n_q, 2, n)`` (shared by the stack).
+    section : array_like
+        A at the nodes, shape ``(..., n_q, 2, 2)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., n_q, n, n)``; its sum over the nodes is :func:`project_section_matrix`.
+    """
+    return np.einsum("...q,qai,...qab,qbk->...qik", weights, shapes, section, shapes)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class StripLayout:
+    """The strips of one wing, or of a stack of wings (leading axes), at the quadrature nodes.
+
+    The one input of the strip-theory assembly (:mod:`wingflutter.aero.strip`), whether it
+    assembles one design or many.
+
+    Attributes
+    ----------
+    modal : ModalMatrices or StackedModal
+        The reduction: ``mass``, ``stiffness``, ``quadrature_w`` (..., n_q) [m], ``node_shapes``
+        (n_q, 2, n), ``n_dof``, ``dof_names``.
+    semichord : numpy.ndarray
+        b at the nodes [m], shape ``(..., n_q)``.
+    elastic_axis : numpy.ndarray
+        a at the nodes [-], shape ``(..., n_q)``.
+    eta : numpy.ndarray
+        Relative span station y / L of each node [-], shape ``(n_q,)``.
+    reference_semichord : numpy.ndarray or float
+        b_ref [m], shape ``(...)``.
+    aspect_ratio : numpy.ndarray or float
+        AR of the whole wing [-], shape ``(...)``.
+    """
+
+    modal: object
+    semichord: np.ndarray
+    elastic_axis: np.ndarray
+    eta: np.ndarray
+    reference_semichord: np.ndarray | float
+    aspect_ratio: np.ndarray | float
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -725,11 +882,18 @@ __all__ = [
     "WingStructure",
     "bending_energy_share",
     "default_quadrature_points",
+    "RelativeShapes",
+    "StripLayout",
+    "dof_names",
     "family_labels",
     "in_vacuo_modes",
     "modal_matrices",
     "mode_labels",
+    "node_projection",
+    "panel_quadrature_points",
     "project_section_matrix",
+    "rayleigh_ritz",
+    "relative_quadrature",
     "spanwise_values",
     "strip_integrals",
     "weighted_gram",

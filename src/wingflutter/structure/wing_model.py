@@ -42,10 +42,11 @@ from wingflutter.structure.wing import (
     InVacuoModes,
     ModalMatrices,
     SpanwiseTable,
+    StripLayout,
     WingStructure,
-    default_quadrature_points,
     in_vacuo_modes,
     modal_matrices,
+    panel_quadrature_points,
 )
 from wingflutter.structure.wing_modes import InVacuoTable, in_vacuo_table
 
@@ -337,24 +338,32 @@ class Wing:
         )
 
     def modal(self, *, quadrature_points: int | None = None) -> ModalMatrices:
-        """Rayleigh-Ritz matrices on ``bending_modes + torsion_modes`` clamped-free modes.
-
-        With many panels (tabulated properties) the default Gauss count per panel is reduced so
-        that the total stays near the single-panel count: the mode products are smooth on each
-        short panel, and the strip aerodynamics is evaluated at every node.
-        """
+        """Rayleigh-Ritz matrices on ``bending_modes + torsion_modes`` clamped-free modes, with
+        :func:`~wingflutter.structure.wing.panel_quadrature_points` Gauss nodes per panel by default."""
         default = quadrature_points is None
         if default and self._cached_modal is not None:
             return self._cached_modal
         structure = self.structure()
         if quadrature_points is None:
-            panels = structure.breakpoints.size - 1
-            total = default_quadrature_points(self.bending_modes, self.torsion_modes)
-            quadrature_points = max(6, -(-total // panels) + 2) if panels > 1 else total
+            quadrature_points = panel_quadrature_points(structure.breakpoints.size - 1, self.bending_modes,
+                                                        self.torsion_modes)
         modal = modal_matrices(structure, self.bending_modes, self.torsion_modes, quadrature_points=quadrature_points)
         if default:
             object.__setattr__(self, "_cached_modal", modal)
         return modal
+
+    @property
+    def aspect_ratio(self) -> float:
+        """AR = (2L)^2 / S of the whole wing [-]."""
+        return float(self.planform.aspect_ratio)
+
+    def strip_layout(self) -> StripLayout:
+        """The strips at the nodes of :meth:`modal`: b(y) [m] from the planform, a(y) [-]."""
+        modal = self.modal()
+        y = modal.quadrature_y
+        return StripLayout(modal=modal, semichord=self.local_semichord(y), elastic_axis=self.elastic_axis_at(y),
+                           eta=y / self.semi_span, reference_semichord=self.reference_semichord(),
+                           aspect_ratio=self.aspect_ratio)
 
     def damping_matrices(self) -> StructuralDamping | None:
         """Hysteretic G (stiffness K + iG) and equivalent viscous C of the wing's damping, or None without damping.
