@@ -115,8 +115,11 @@ def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
 
     start, stop = chunk_bounds(definition, index, chunk_size)
     if not definition.vectorised:
+        from wingflutter.campaign import wing_designs
+
         columns = dict(definition.values(start, stop))
-        columns.update(analyse_designs(definition, start, stop))
+        analyse = wing_designs.analyse_batched if wing_designs.batched(definition) else analyse_designs
+        columns.update(analyse(definition, start, stop))
         frame = pd.DataFrame(columns, index=pd.RangeIndex(start, stop, name="design"))
         return frame.astype({name: "string" for name in TEXT_COLUMNS if name in frame})
     arrays, bad = design_arrays(definition, start, stop)

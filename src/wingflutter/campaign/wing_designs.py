@@ -20,6 +20,18 @@ A property the base case gives as a table or a chord law is not swept by ``"wing
 (replace the shape or scale it? the two readings differ): such a key is refused with the keys
 that do apply. Arrays (``stations``, ``chords``, a table's ``stations`` and ``values``) and the
 planform name are not swept.
+
+**Wings in batches.** A sweep of the p-method with the quasi-steady, Jones or Peters strip model
+(``method = "p"``; the only method of the quasi-steady model), without structural damping, a
+required damping level or an ``[envelope]`` (:func:`batched`), is solved chunk by chunk as stacks
+of wings (:func:`analyse_batched`): each design is built as ``wingflutter solve`` builds it
+(:func:`~wingflutter.io.case.case_from_dict`, so an invalid design gets the same message), the
+designs that share an aerodynamic model, mode counts and spanwise layout are stacked
+(:class:`~wingflutter.structure.wing_stack.WingStack`) and solved together
+(:func:`~wingflutter.campaign.wing_batch.solve_wing_batch`): the p-method's flutter speed,
+frequency, divergence speed and status. The batch does not classify the mechanism (the column is
+empty) and gives no notes; a design the batch cannot decide, or that no stack takes, is analysed
+on its own (:func:`~wingflutter.campaign.per_design.analyse_one`), with its mechanism and notes.
 """
 
 from __future__ import annotations
@@ -152,4 +164,85 @@ def base_model(base: dict, keys) -> tuple[str, bool]:
     return aero.name, bool(getattr(aero, "apparent_mass", False))
 
 
-__all__ = ["FACTOR", "SWEEPABLE", "base_model", "check_wing_template", "scaled", "set_value", "unsweepable_hint"]
+BATCH_MODELS = ("strip quasi-steady", "strip jones", "strip peters")
+"""The strip models whose p-method sweeps are solved in batches (:func:`batched`)."""
+
+
+def batched(definition) -> bool:
+    """True when the designs of ``definition`` (a :class:`~wingflutter.campaign.sweep_def.SweepDefinition`)
+    are wings solved in batches (module docstring)."""
+    from wingflutter.campaign.flight_keys import structurally_damped
+    from wingflutter.flutter.p_method import PMethod
+
+    if WHERE not in definition.base or definition.model not in BATCH_MODELS:
+        return False
+    if definition.required_damping or definition.clearance or structurally_damped(definition.base, definition.axes):
+        return False
+    _, method, _ = wing_aero_from_table(aero_template(definition.base, definition.keys))
+    return isinstance(method.method, PMethod)
+
+
+def analyse_batched(definition, start: int, stop: int) -> dict:
+    """Result columns of designs ``start <= i < stop`` of a batched wing sweep (module docstring):
+    the columns of :func:`~wingflutter.campaign.per_design.analyse_designs`."""
+    import numpy as np
+
+    from wingflutter.campaign.per_design import FLOAT_COLUMNS, analyse_one, result_columns
+    from wingflutter.io.case import case_from_dict
+
+    rows, groups = {}, {}
+    for i in range(start, stop):
+        tables = definition.design_table(i)
+        try:
+            case = case_from_dict(tables)
+        except InputError:
+            rows[i] = analyse_one(tables)
+            continue
+        wing = case.structure
+        layout = (case.aero, wing.bending_modes, wing.torsion_modes, _layout(wing))
+        groups.setdefault(layout, []).append((i, case, tables))
+    for (aero, *_), members in groups.items():
+        rows.update(_stack_rows(aero, members, analyse_one))
+    names = result_columns()
+    return {name: np.asarray([rows[i][name] for i in range(start, stop)], dtype=float if name in FLOAT_COLUMNS else object)
+            for name in names}
+
+
+def _layout(wing) -> bytes:
+    """The relative nodes of a wing's reduction, to the digits that tell two layouts apart."""
+    import numpy as np
+
+    modal = wing.modal()
+    return np.round(modal.quadrature_y / wing.semi_span, 12).tobytes()
+
+
+def _stack_rows(aero, members, analyse_one) -> dict:
+    """Rows of designs (index, case, tables) that share a model and a layout, solved as one stack."""
+    import numpy as np
+
+    from wingflutter.campaign import status as statuses
+    from wingflutter.campaign.wing_batch import solve_wing_batch
+    from wingflutter.structure.wing_stack import WingStack
+
+    try:
+        stack = WingStack.from_wings([case.structure for _, case, _ in members])
+        flows = [case.flow for _, case, _ in members]
+        res = solve_wing_batch(stack, aero, density=np.array([f.density for f in flows]),
+                               speed_min=np.array([f.grid.speed_min for f in flows]),
+                               speed_max=np.array([f.grid.speed_max for f in flows]))
+    except (InputError, ArithmeticError, ValueError, np.linalg.LinAlgError):
+        return {i: analyse_one(tables) for i, _, tables in members}
+    names = statuses.status_names(res.status)
+    rows = {}
+    for k, (i, _, tables) in enumerate(members):
+        if res.undecided[k]:
+            rows[i] = analyse_one(tables)
+            continue
+        rows[i] = {"flutter_speed": float(res.flutter_speed[k]),
+                   "flutter_frequency_hz": float(res.flutter_frequency[k]) / (2.0 * math.pi), "mechanism": "",
+                   "divergence_speed": float(res.divergence_speed[k]), "status": str(names[k]), "notes": ""}
+    return rows
+
+
+__all__ = ["BATCH_MODELS", "FACTOR", "SWEEPABLE", "analyse_batched", "base_model", "batched", "check_wing_template",
+           "scaled", "set_value", "unsweepable_hint"]

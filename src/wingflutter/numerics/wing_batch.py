@@ -47,14 +47,15 @@ of it (the two forms are one model), and its derivative
 unstable or the branch only touches). The lowest destabilising crossing in [speed_min,
 speed_max] is the design's flutter speed, as the p-method's exact boundary gives it.
 
-**A count certifies the scan.** Each crossing changes the number of unstable oscillatory roots of
-A(U) by two. The roots unstable at ``speed_max`` less those at ``speed_min`` (or, from
-``speed_min`` = 0, those growing from rest) must be twice the sum of the crossings' signs in
-between; a design whose count disagrees (a crossing outside the lattice) is scanned again with
-the lattice widened by :data:`EXTENSION` at both ends, :data:`EXTENSIONS` times, and is left
-undecided if it still disagrees. What no count can see is a pair of crossings that the lattice,
-the tracking and the Hermite models all miss: a flutter region far narrower than a lattice step
-with no sign of it in the derivatives.
+**A count certifies the scan.** Each crossing changes the number of growing roots of A(U) by
+two, and each divergence point (a real root through zero) by one. The roots growing at
+``speed_max`` less those at ``speed_min`` (or, from ``speed_min`` = 0, those growing from rest)
+must be what the crossings and the divergence points in between add up to; a design whose count
+disagrees (a crossing outside the lattice) is scanned again with the lattice widened by
+:data:`EXTENSION` at both ends, :data:`EXTENSIONS` times, and is left undecided if it still
+disagrees. What no count can see is a pair of crossings that the lattice, the tracking and the
+Hermite models all miss: a flutter region far narrower than a lattice step with no sign of it
+in the derivatives.
 
 **Divergence.** det A(U) = 0 is :math:`\det(K + U^2\sum_g C(0)K_g) = 0`: the real negative
 eigenvalues :math:`\mu` of :math:`L^{-1}(\sum_g C(0)K_g)L^{-T}` give :math:`U = (-1/\mu)^{1/2}`,
@@ -77,7 +78,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale, is_real_root, is_unstable
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
 from wingflutter.numerics.continuation import decide, eigenvalue_slopes, root_gaps
 
 #: Reasons a design is left undecided (index 0: decided).
@@ -86,10 +87,10 @@ UNDECIDED = ("", "the Newton iteration on a crossing of the scan does not conver
              "the crossings found do not account for the unstable roots at the ends of the envelope")
 DECIDED, NOT_CONVERGED, NOT_CONFIRMED, NOT_COUNTED = (np.int8(i) for i in range(4))
 
-# Lattice points per decade of u = U / omega (steps of 33 %). With the tracking and the Hermite
-# splits the crossings of 1,000 random Goland-like wings (the tests' +-30 % ranges) are those of
-# 64 per decade; 8 keeps a margin.
-POINTS_PER_DECADE = 8
+# Lattice points per decade of u = U / omega (steps of 47 %). With the tracking and the Hermite
+# splits the flutter speeds and statuses of 2 x 2,000 random Goland-like wings (quasi-steady and
+# Jones, the tests' +-30 % ranges) are those of 32 per decade, and those of 4; 6 keeps a margin.
+POINTS_PER_DECADE = 6
 # The lattice spans U sqrt(Z) of the still-air roots times WINDOW^+-1: flutter frequencies from a
 # quarter of the lowest still-air frequency to four times the highest.
 WINDOW = 4.0
@@ -207,8 +208,8 @@ def _block(whitened, a0, a1, a2, lo, hi, growing_at_rest, tolerances: Tolerances
     later = np.flatnonzero(lo > 0.0)
     if later.size:
         start_values[later] = np.linalg.eigvals(_matrix(a0[later], a1[later], a2[later], lo[later]))
-    top = np.count_nonzero(is_unstable(np.linalg.eigvals(_matrix(a0, a1, a2, hi)), tolerances), axis=-1)
-    bottom = np.where(lo > 0.0, np.count_nonzero(is_unstable(start_values, tolerances), axis=-1),
+    top = _growing(np.linalg.eigvals(_matrix(a0, a1, a2, hi)), tolerances)
+    bottom = np.where(lo > 0.0, _growing(start_values, tolerances),
                       np.count_nonzero(growing_at_rest(rest_values, rest_slopes, tolerances), axis=-1))
     divergence = _divergence_speeds(whitened, tolerances)
     target = top - bottom - _divergence_count(a0, a1, a2, divergence, lo, hi, tolerances)
@@ -226,8 +227,8 @@ def _block(whitened, a0, a1, a2, lo, hi, growing_at_rest, tolerances: Tolerances
         widen *= EXTENSION
     bad = undecided != DECIDED
     speed[bad], frequency[bad] = np.nan, np.nan
-    lowest = np.where(np.all(np.isnan(divergence), axis=-1), np.nan, np.nanmin(np.where(np.isnan(divergence), np.inf,
-                                                                                         divergence), axis=-1))
+    lowest = np.min(np.where(np.isnan(divergence), np.inf, divergence), axis=-1)
+    lowest[np.isinf(lowest)] = np.nan
     return StripBoundary(flutter_speed=speed, flutter_frequency=frequency, divergence_speed=lowest,
                          rest_values=rest_values, rest_slopes=rest_slopes, start_values=start_values, undecided=undecided)
 
@@ -312,6 +313,16 @@ def _matrix(a0, a1, a2, u):
     """A(u) (K, N, N) for speeds u (K,) [m/s]."""
     u = np.asarray(u, dtype=float)[:, None, None]
     return a0 + u * a1 + (u * u) * a2
+
+
+def _growing(values, tolerances: Tolerances) -> np.ndarray:
+    """Roots per row (K,) that grow beyond ``probe_growth`` |lambda|_max: the count of the certificate.
+
+    Lower than the p-method's instability threshold (``unstable``), so that a crossing just
+    inside the envelope (a divergence 1e-5 below speed_max, measured) has moved its root past it
+    at the envelope's end; the damped roots of a wing in an air stream are far from it.
+    """
+    return np.count_nonzero(values.real > tolerances.probe_growth * eigenvalue_scale(values), axis=-1)
 
 
 def _first_flutter(whitened, designs, a0, a1, a2, lo, hi, target, widen, tolerances: Tolerances):
