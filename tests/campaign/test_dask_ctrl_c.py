@@ -34,7 +34,9 @@ def test_a_lost_cluster_after_a_ctrl_c_is_an_interruption():
 
 
 def test_a_lost_cluster_without_a_ctrl_c_stays_a_lost_cluster():
+    # The handler before is restored, whatever it was (a test runner's worker may have its own).
+    before = signal.getsignal(signal.SIGINT)
     with pytest.raises(WorkerDied):
         with _ctrl_c_noted():
             raise WorkerDied("the Dask cluster lost its scheduler")
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
