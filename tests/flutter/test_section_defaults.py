@@ -65,7 +65,8 @@ def test_analyze_without_aero_is_theodorsen_by_pk():
 def test_a_sweep_file_without_aero_has_the_case_default():
     data = parse_toml(SECTION_TOML + '\n[sweep]\n"section.mass_ratio" = [10.0, 20.0]\n', "sweep.toml")
     definition = sweep_from_dict(data)
-    assert definition.model == "theodorsen" and not definition.vectorised
+    # The default method (p-k) of the default model runs on the Theodorsen batch.
+    assert definition.model == "theodorsen" and definition.vectorised
     quasi = sweep_from_dict({**data, "aero": {"model": "quasi-steady"}})
     assert quasi.model == "quasi-steady" and quasi.apparent_mass
 
