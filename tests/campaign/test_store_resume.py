@@ -181,15 +181,16 @@ def test_a_chunk_of_another_sweep_is_recomputed(tmp_path, reference):
 
 
 def test_a_chunk_changed_before_assembly_is_recomputed(tmp_path, reference):
-    """Bytes flipped after the chunk was written and recorded, before the table is assembled."""
+    """Bytes flipped after the chunk was written and recorded, before the table reads it (the
+    table is written as chunks are recorded: ``on_chunk`` runs in between)."""
     out = tmp_path / "out"
 
-    def flip_chunk_0(index):
+    def flip_chunk_4(index):
         if index == 4:
-            path = chunk(out, 0)
+            path = chunk(out, 4)
             path.write_bytes(path.read_bytes()[::-1])
 
-    summary = run_sweep(definition(), out, chunk_size=4, local=True, on_chunk=flip_chunk_0)
+    summary = run_sweep(definition(), out, chunk_size=4, local=True, on_chunk=flip_chunk_4)
     assert summary.computed == summary.chunks + 1
     assert summary.table.read_bytes() == reference["parquet"]
 

@@ -196,8 +196,8 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
         for start in range(0, flutter.size, MECHANISM_BLOCK):
             idx = flutter[start:start + MECHANISM_BLOCK]
             # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
-            rel = closest_relative_separation(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]))
-            mech[idx] = np.where(rel <= tol[idx], 2, 1)
+            hard = coalesces(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]), tol[idx])
+            mech[idx] = np.where(hard, 2, 1)
     speed, divergence, hi = speed * unit, _divergence(q) * unit, hi * unit
     return {"flutter_speed": speed, "flutter_frequency": omega * form.frequency_unit, "divergence_speed": divergence,
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
@@ -318,3 +318,54 @@ def closest_relative_separation(c: Quartic, lo, hi) -> np.ndarray:
     best = np.fmin(best, _refined_minimum(c, np.maximum(lo, near - step), np.minimum(hi, near + step)))
     best = np.where(np.isfinite(crossing), 0.0, best)
     return 2.0 * np.sqrt(best)
+
+
+def coalesces(c: Quartic, lo, hi, tol) -> np.ndarray:
+    """True where :func:`closest_relative_separation` on [lo, hi] is at most ``tol`` (hard flutter).
+
+    Decided without the search where it can be: designs :func:`separated_throughout` [lo, hi]
+    are soft, and those whose separation at ``hi`` (the flutter speed) is already within ``tol``
+    are hard (the search's minimum is at most its value at ``hi``, one of its points); only the
+    others are searched.
+    """
+    out = np.zeros(np.shape(lo), dtype=bool)
+    g_tol = (0.5 * tol) ** 2
+    undecided = np.flatnonzero(~separated_throughout(c, lo, hi, g_tol))
+    if undecided.size:
+        at_end = separation_ratio(c.take(undecided), hi[undecided, None])[:, 0] <= g_tol[undecided]
+        out[undecided] = at_end
+        rest = undecided[~at_end]
+        if rest.size:
+            out[rest] = closest_relative_separation(c.take(rest), lo[rest], hi[rest]) <= tol[rest]
+    return out
+
+
+def separated_throughout(c: Quartic, lo, hi, g_tol) -> np.ndarray:
+    """True where the separation ratio g exceeds ``g_tol`` at every speed of [lo, hi] [m/s], proven in closed form.
+
+    Write the shifted quartic's roots (:func:`separation_ratio`) as :math:`\pm\tau \pm i\omega_j`
+    (the shift makes the two decay rates opposite), :math:`a = \omega_1^2`, :math:`b = \omega_2^2`,
+    :math:`t = \tau^2 \ge 0`. Matching coefficients gives :math:`P = a + b - 2t` and
+    :math:`R = (t + a)(t + b)`, and :math:`g \le G` is :math:`ab \ge \rho^2 (a + b)^2` with
+    :math:`\rho = (1 - G) / (2(1 + G))`, i.e. :math:`\varphi(t) = R - tP - 3t^2 - \rho^2(P + 2t)^2 \ge 0`.
+    Where :math:`P > 0`, :math:`\varphi` decreases for :math:`t \ge 0`, so :math:`\varphi(t) \le
+    H = R - \rho^2 P^2`: where :math:`P > 0` and :math:`H < 0` the frequencies are apart by more than
+    the tolerance whatever the damping (and where the roots are not two complex pairs, g is inf).
+    P is linear and H quadratic in :math:`W = U^2`, so both signs hold on the whole interval when
+    they hold at its ends and, for H, at its vertex: a certificate, not a sampling.
+    """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        al, b0, b2 = c.a3 / c.a4, c.b0 / c.a4, c.b2 / c.a4
+        g1, g3, d0, d2, d4 = c.c1 / c.a4, c.c3 / c.a4, c.d0 / c.a4, c.d2 / c.a4, c.d4 / c.a4
+        al2 = al * al
+        p1 = b2 - 0.375 * al2
+        r1 = d2 - 0.25 * al * g1 + 0.0625 * al2 * b0
+        r2 = d4 - 0.25 * al * g3 + 0.0625 * al2 * b2 - 0.01171875 * al2 * al2
+        rho2 = (0.5 * (1.0 - g_tol) / (1.0 + g_tol)) ** 2
+        h0, h1, h2 = d0 - rho2 * b0 * b0, r1 - 2.0 * rho2 * b0 * p1, r2 - rho2 * p1 * p1
+        w_lo, w_hi = lo * lo, hi * hi
+        top = np.maximum(h0 + w_lo * (h1 + w_lo * h2), h0 + w_hi * (h1 + w_hi * h2))
+        vertex = -0.5 * h1 / h2
+        inside = (h2 < 0.0) & (vertex > w_lo) & (vertex < w_hi)
+        top = np.where(inside, np.maximum(top, h0 + vertex * (h1 + vertex * h2)), top)
+        return (top < 0.0) & (b0 + p1 * w_lo > 0.0) & (b0 + p1 * w_hi > 0.0)

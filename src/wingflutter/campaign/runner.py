@@ -50,8 +50,8 @@ from wingflutter.campaign.batch import MECHANISMS, solve_batch
 from wingflutter.campaign.per_design import (CLEARANCE_COLUMNS, RESULT_COLUMNS, TEXT_COLUMNS,  # noqa: F401
                                              analyse_designs, analyse_one, design_status)
 from wingflutter.campaign.store import (MANIFEST_NAME, ChunkInvalid, ChunkRecord, ChunkStore, Manifest,
-                                        ManifestUnreadable, frame_to_parquet_bytes, lock_folder, read_manifest,
-                                        records_of, verified_records)
+                                        DESIGN, ManifestUnreadable, frame_to_parquet_bytes, lock_folder, parquet_options,
+                                        read_manifest, records_of, verified_records)
 from wingflutter.campaign.sweep_def import SweepDefinition, design_arrays
 from wingflutter.io.case import case_from_dict
 from wingflutter.io.tempfiles import create_beside, remove_temporaries
@@ -130,19 +130,29 @@ def compute_chunk(definition: SweepDefinition, index: int, chunk_size: int):
     if messages:
         arrays = {k: np.where(bad, PLACEHOLDER[k], v) for k, v in arrays.items()}
     res = solve_batch(model=definition.model, apparent_mass=definition.apparent_mass, **arrays)
-    status = statuses.status_names(res.status)
-    mechanism = np.asarray(MECHANISMS, dtype=object)[res.mechanism]
+    status_code, mechanism_code = res.status.astype(np.int32), res.mechanism.astype(np.int32)
+    status_names = list(statuses.STATUSES)
     speed, freq_hz, div = res.flutter_speed, res.flutter_frequency / (2.0 * math.pi), res.divergence_speed
     if messages:
         rows = np.asarray(list(messages), dtype=int)
-        status[rows] = [f"{statuses.INVALID}: {messages[r]}" for r in rows]
-        mechanism[rows] = ""
+        # Each invalid design's status is a name of its own, after the STATUSES.
+        status_code[rows] = len(status_names) + np.arange(rows.size)
+        status_names += [f"{statuses.INVALID}: {messages[r]}" for r in rows]
+        mechanism_code[rows] = MECHANISMS.index("")
         speed, freq_hz, div = (np.where(bad, np.nan, x) for x in (speed, freq_hz, div))
     columns = dict(definition.values(start, stop))
-    columns.update(flutter_speed=speed, flutter_frequency_hz=freq_hz, mechanism=mechanism, divergence_speed=div,
-                   status=status)
-    frame = pd.DataFrame(columns, index=pd.RangeIndex(start, stop, name="design"))
-    return frame.astype({"mechanism": "string", "status": "string"})
+    columns.update(flutter_speed=speed, flutter_frequency_hz=freq_hz, mechanism=_labels(mechanism_code, MECHANISMS),
+                   divergence_speed=div, status=_labels(status_code, status_names))
+    return pd.DataFrame(columns, index=pd.RangeIndex(start, stop, name="design"))
+
+
+def _labels(codes: np.ndarray, names) -> object:
+    """A pandas ``string`` array of ``names[codes]``, built by Arrow (a tenth of the cost of Python strings)."""
+    import pandas as pd
+    import pyarrow as pa
+
+    labels = pa.DictionaryArray.from_arrays(pa.array(codes), pa.array(list(names), pa.large_string()))
+    return pd.array(labels.cast(pa.large_string()), dtype="string")
 
 
 @dataclass
@@ -333,25 +343,29 @@ def run_sweep(definition: SweepDefinition, out, *, fmt: str = "parquet", chunk_s
         manifest = _prepare(out, definition, chunk_size, resume)
         store = ChunkStore(out)
         n_chunks = chunk_count(definition, chunk_size)
+        chunks = VerifiedChunks(store, manifest, definition, chunk_size)
+        writer = stack.enter_context(TableWriter(chunks, n_chunks, fmt, definition))
         if progress is not None:
             for record in manifest.records.values():
                 progress(record.designs)
+        for k in sorted(manifest.records):
+            writer.add(k)
         todo = [k for k in range(n_chunks) if k not in manifest.records]
         try:
             _compute(definition, todo, chunk_size, store, manifest, client=client, workers=1 if local else n_workers,
-                     progress=progress, on_chunk=on_chunk, delay=delay)
+                     progress=progress, on_chunk=on_chunk, delay=delay, written=writer.add)
         finally:
             manifest.flush()
-        chunks = VerifiedChunks(store, manifest, definition, chunk_size)
-        table = assemble(chunks, n_chunks, fmt, definition)
-        summary = summarise(chunks, n_chunks, keys=definition.keys, notes=not definition.vectorised,
-                            clearance=definition.clearance)
+        table = writer.finish()
+        summary = writer.summary.result()
     return RunSummary(designs=definition.size, chunks=n_chunks, computed=len(todo) + chunks.recomputed, table=table,
                       seconds=time.perf_counter() - t0, **summary)
 
 
-def _compute(definition, todo, chunk_size, store, manifest, *, client, workers, progress, on_chunk, delay) -> None:
-    """Compute, write and record the chunks ``todo``: on Dask (``client``), in this process, or on the pool."""
+def _compute(definition, todo, chunk_size, store, manifest, *, client, workers, progress, on_chunk, delay,
+             written) -> None:
+    """Compute, write and record the chunks ``todo``: on Dask (``client``), in this process, or on the pool;
+    ``written(index)`` is called after each chunk is recorded (and after ``on_chunk``)."""
 
     def finished(index: int, result) -> None:
         # A record: a worker wrote the chunk file itself; a table: it is written here.
@@ -361,6 +375,7 @@ def _compute(definition, todo, chunk_size, store, manifest, *, client, workers, 
             progress(record.designs)
         if on_chunk is not None:
             on_chunk(index)
+        written(index)
 
     if not todo:
         return
@@ -418,91 +433,143 @@ class VerifiedChunks:
         return pq.read_table(pa.BufferReader(self.data(index)))
 
 
-def assemble(chunks: VerifiedChunks, n_chunks: int, fmt: str, definition: SweepDefinition) -> Path:
-    """Write ``results.<ext>`` of ``definition``'s sweep from its verified chunks.
+class TableWriter:
+    """``results.<ext>`` of a run, written in design order as its chunks are recorded.
 
-    Parquet and CSV hold one chunk in memory at a time; CSV floats are the shortest text that
-    reads back to the same double (Python's ``repr``). NetCDF is written from the whole table at
-    once, shaped over the sweep's axes (:mod:`wingflutter.campaign.netcdf`). The table is written
-    to a temporary beside it and moved into place.
+    Each chunk is read back from its verified bytes (:class:`VerifiedChunks`) when every chunk
+    before it has been written: Parquet gets one row group per chunk from a
+    :class:`pyarrow.parquet.ParquetWriter` kept open, CSV its rows (floats as the shortest text
+    that reads back to the same double, Python's ``repr``). A chunk that is recorded before its
+    predecessors (workers finish in any order) waits as an index only, so the writer holds at most
+    one chunk table at a time whatever the run's size. NetCDF is written at :meth:`finish` from
+    the whole table at once, shaped over the sweep's axes (:mod:`wingflutter.campaign.netcdf`).
+    The status counts and the lowest flutter speed (:class:`Summary`) are gathered from the same
+    tables. The table is written to a temporary beside it and moved into place by :meth:`finish`;
+    leaving the ``with`` block otherwise removes the temporary.
     """
-    target = chunks.store.out / f"results.{SUFFIX[fmt]}"
-    fd, tmp = create_beside(target)
-    os.close(fd)
-    try:
-        if fmt == "parquet":
-            _assemble_parquet(chunks, n_chunks, tmp)
-        elif fmt == "csv":
-            with open(tmp, "w", encoding="utf-8", newline="") as fh:
-                for k in range(n_chunks):
-                    buf = io.StringIO()
-                    chunks.frame(k).to_csv(buf, header=(k == 0), lineterminator="\n")
-                    fh.write(buf.getvalue())
-        else:
-            import pandas as pd
 
-            from wingflutter import __version__
-            from wingflutter.campaign.netcdf import to_dataset
+    def __init__(self, chunks: VerifiedChunks, n_chunks: int, fmt: str, definition: SweepDefinition) -> None:
+        self.chunks, self.n_chunks, self.fmt, self.definition = chunks, n_chunks, fmt, definition
+        self.summary = Summary(keys=definition.keys, notes=not definition.vectorised, clearance=definition.clearance)
+        self.target = chunks.store.out / f"results.{SUFFIX[fmt]}"
+        self.next = 0
+        self.waiting: set[int] = set()
+        self._tmp = None
+        self._sink = None
 
-            frame = pd.concat([chunks.frame(k) for k in range(n_chunks)])
-            to_dataset(frame, definition, __version__).to_netcdf(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+    def __enter__(self) -> TableWriter:
+        fd, self._tmp = create_beside(self.target)
+        os.close(fd)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._close()
+        if self._tmp is not None:
+            Path(self._tmp).unlink(missing_ok=True)
+
+    def add(self, index: int) -> None:
+        """Chunk ``index`` is recorded: write it, and every recorded chunk after it, if it is next."""
+        self.waiting.add(index)
+        while self.next in self.waiting:
+            self.waiting.remove(self.next)
+            self._write(self.next)
+            self.next += 1
+
+    def finish(self) -> Path:
+        """Write the chunks not written yet (computing any that fail verification), close and move the table into place."""
+        for k in range(self.next, self.n_chunks):
+            self._write(k)
+        self.next, self.waiting = self.n_chunks, set()
+        if self.fmt == "netcdf":
+            self._write_netcdf()
+        self._close()
+        os.replace(self._tmp, self.target)
+        self._tmp = None
+        return self.target
+
+    def _write(self, k: int) -> None:
+        if self.fmt == "parquet":
+            import pyarrow.parquet as pq
+
+            table = self.chunks.table(k)
+            if self._sink is None:
+                self._sink = pq.ParquetWriter(self._tmp, table.schema, **parquet_options(table.schema.names))
+            self._sink.write_table(table, row_group_size=max(table.num_rows, 1))
+            # The index column too: to_pandas restores it from the pandas metadata only when selected.
+            self.summary.add(table.select([*self.summary.columns(table.schema.names), DESIGN]).to_pandas())
+            return
+        frame = self.chunks.frame(k)
+        self.summary.add(frame)
+        if self.fmt == "csv":
+            if self._sink is None:
+                self._sink = open(self._tmp, "w", encoding="utf-8", newline="")
+            buf = io.StringIO()
+            frame.to_csv(buf, header=(k == 0), lineterminator="\n")
+            self._sink.write(buf.getvalue())
+
+    def _write_netcdf(self) -> None:
+        import pandas as pd
+
+        from wingflutter import __version__
+        from wingflutter.campaign.netcdf import to_dataset
+
+        frame = pd.concat([self.chunks.frame(k) for k in range(self.n_chunks)])
+        to_dataset(frame, self.definition, __version__).to_netcdf(self._tmp)
+
+    def _close(self) -> None:
+        if self._sink is not None:
+            sink, self._sink = self._sink, None
+            sink.close()
 
 
-def _assemble_parquet(chunks: VerifiedChunks, n_chunks: int, tmp: str) -> None:
-    import pyarrow.parquet as pq
-
-    writer = None
-    try:
-        for k in range(n_chunks):
-            table = chunks.table(k)
-            if writer is None:
-                writer = pq.ParquetWriter(tmp, table.schema)
-            writer.write_table(table)
-    finally:
-        if writer is not None:
-            writer.close()
-
-
-def summarise(chunks: VerifiedChunks, n_chunks: int, *, keys=(), notes: bool = False, clearance: bool = False) -> dict:
-    """Status counts and the lowest flutter speed with its design's swept values, read chunk by chunk.
+class Summary:
+    """Status counts and the lowest flutter speed with its design's swept values, gathered chunk by chunk.
 
     ``keys`` are the swept columns reported for the lowest design (``lowest_parameters``). With
     ``notes`` (tables of per-design analyses) ``extra["with notes"]`` counts the designs whose
     result carries notes (p-k non-convergence and the like). With ``clearance`` (a base case with
     an ``[envelope]``) ``clearance`` counts the cleared designs and names the smallest margin.
     """
-    counts: dict[str, int] = {}
-    lowest, where, parameters = None, None, {}
-    noted = 0
-    cleared = _ClearanceSummary(keys) if clearance else None
-    for k in range(n_chunks):
-        frame = chunks.frame(k, columns=[*keys, "flutter_speed", "status", *(["notes"] if notes else []),
-                                         *(CLEARANCE_COLUMNS if clearance else [])])
-        if cleared is not None:
-            cleared.add(frame)
-        if notes:
-            noted += int((frame["notes"].fillna("").astype(str) != "").sum())
+
+    def __init__(self, *, keys=(), notes: bool = False, clearance: bool = False) -> None:
+        self.keys, self.notes = tuple(keys), notes
+        self.counts: dict[str, int] = {}
+        self.lowest, self.where, self.parameters = None, None, {}
+        self.noted = 0
+        self.cleared = _ClearanceSummary(keys) if clearance else None
+
+    def columns(self, names) -> list[str]:
+        """The columns of a chunk (``names``) that :meth:`add` reads."""
+        wanted = [*self.keys, "flutter_speed", "status", *(["notes"] if self.notes else []),
+                  *(CLEARANCE_COLUMNS if self.cleared is not None else [])]
+        return [name for name in wanted if name in names]
+
+    def add(self, frame) -> None:
+        """Count the designs of one chunk (a DataFrame indexed by design)."""
+        if self.cleared is not None:
+            self.cleared.add(frame)
+        if self.notes:
+            self.noted += int((frame["notes"].fillna("").astype(str) != "").sum())
         status = frame["status"].astype(str)
         status = status.where(~status.str.startswith(statuses.INVALID), statuses.INVALID)
         for name, count in status.value_counts().items():
-            counts[name] = counts.get(name, 0) + int(count)
+            self.counts[name] = self.counts.get(name, 0) + int(count)
         flutter = frame["flutter_speed"][status == statuses.FLUTTER]
         if len(flutter):
             i = flutter.idxmin()
-            if lowest is None or flutter[i] < lowest:
-                lowest, where = float(flutter[i]), int(i)
-                parameters = {key: _plain(frame.at[i, key]) for key in keys}
-    out = {"counts": counts, "lowest_flutter_speed": lowest, "lowest_design": where, "lowest_parameters": parameters}
-    if notes:
-        out["extra"] = {"with notes": noted}
-    if cleared is not None:
-        out["clearance"] = cleared.summary
-    return out
+            if self.lowest is None or flutter[i] < self.lowest:
+                self.lowest, self.where = float(flutter[i]), int(i)
+                self.parameters = {key: _plain(frame.at[i, key]) for key in self.keys}
+
+    def result(self) -> dict:
+        """The fields of :class:`RunSummary` gathered (``counts``, ``lowest_*``, ``extra``, ``clearance``)."""
+        out = {"counts": self.counts, "lowest_flutter_speed": self.lowest, "lowest_design": self.where,
+               "lowest_parameters": self.parameters}
+        if self.notes:
+            out["extra"] = {"with notes": self.noted}
+        if self.cleared is not None:
+            out["clearance"] = self.cleared.summary
+        return out
 
 
 class _ClearanceSummary:

@@ -64,6 +64,8 @@ HOLDER_BYTES = 4096
 # at most that interval's records, whose chunks a resume recomputes.
 FLUSH_SPACING = 20.0
 HASH_BLOCK = 1 << 20
+#: The index column of every table.
+DESIGN = "design"
 
 _held: dict[Path, list] = {}
 
@@ -184,13 +186,29 @@ class ChunkStore:
 
 
 def frame_to_parquet_bytes(frame) -> bytes:
-    """Parquet bytes of one chunk table."""
+    """Parquet bytes of one chunk table (one row group, encoded by :func:`parquet_options`)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    table = pa.Table.from_pandas(frame, preserve_index=True)
     buf = pa.BufferOutputStream()
-    pq.write_table(pa.Table.from_pandas(frame, preserve_index=True), buf)
+    pq.write_table(table, buf, row_group_size=max(table.num_rows, 1), **parquet_options(table.schema.names))
     return buf.getvalue().to_pybytes()
+
+
+def parquet_options(columns) -> dict:
+    """Encodings of the Parquet files of a sweep (chunks and table), by column name.
+
+    The result floats (:data:`~wingflutter.campaign.per_design.FLOAT_COLUMNS`) differ from design
+    to design, so a dictionary would only be built to be thrown away: they are stored plain,
+    which halves the time to write a chunk (benchmarks/bench_sweep_10m.py). Every other column
+    (swept values, statuses and labels) repeats and is dictionary-encoded; the ``design`` index
+    counts up by one and is delta-encoded.
+    """
+    from wingflutter.campaign.per_design import FLOAT_COLUMNS
+
+    return {"use_dictionary": [name for name in columns if name not in FLOAT_COLUMNS and name != DESIGN],
+            "column_encoding": {DESIGN: "DELTA_BINARY_PACKED"} if DESIGN in columns else None}
 
 
 class Manifest:
