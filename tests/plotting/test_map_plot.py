@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from wingflutter.plotting import maps
 from wingflutter.plotting.maps import flutter_levels, middle_values, plot_flutter_map
 from wingflutter.plotting.vg import save_figure
 
@@ -126,3 +127,76 @@ def test_middle_value_of_an_even_count_is_the_lower_one():
 def test_written_png_is_a_readable_figure(figure, tmp_path):
     figure.savefig(tmp_path / "flutter_map.png", dpi=120)
     assert_png_readable(tmp_path / "flutter_map.png", min_width=700, min_height=500)
+
+
+# --- more designs than pixels (issue 16, item 3) -------------------------------------------------
+
+def _random_results(rng, xs, ys):
+    n = xs.size
+    status = rng.choice(np.array(["flutter", "divergence first", "no flutter in envelope"], dtype=object), n,
+                        p=[0.6, 0.25, 0.15])
+    speed = np.where(status == "flutter", rng.uniform(20.0, 200.0, n), np.nan)
+    speed[rng.random(n) < 0.05] = 0.0  # unstable from zero where the status says flutter
+    return pd.DataFrame({"s.x": xs, "s.y": ys, "flutter_speed": speed,
+                         "status": pd.array(status.astype(str), dtype="string")})
+
+
+def _expected_cells(table, cx, cy, shape, legend):
+    """Independent aggregation (pandas groupby): the smallest flutter speed > 0 of a cell's flutter designs;
+    else the status most of its designs share, a tie to the first in the legend."""
+    status = table["status"].astype(str).where(~((table["status"] == "flutter") & (table["flutter_speed"] == 0.0)),
+                                               "unstable from zero")
+    frame = pd.DataFrame({"cx": cx, "cy": cy, "status": status,
+                          "value": table["flutter_speed"].where(status == "flutter")})
+    values = np.full(shape, np.nan)
+    lowest = frame.dropna(subset=["value"]).groupby(["cy", "cx"])["value"].min()
+    values[lowest.index.get_level_values(0), lowest.index.get_level_values(1)] = lowest.to_numpy()
+    codes = np.full(shape, np.nan)
+    others = frame[frame["status"] != "flutter"]
+    for (row, column), group in others.groupby(["cy", "cx"]):
+        if np.isnan(values[row, column]):
+            counts = group["status"].value_counts()
+            codes[row, column] = legend.index(max(legend, key=lambda s: (counts.get(s, 0), -legend.index(s))))
+    return values, codes
+
+
+def test_a_grid_finer_than_the_pixels_is_drawn_in_cells_of_consecutive_values(monkeypatch):
+    monkeypatch.setattr(maps, "MAX_CELLS", 8)  # a small figure's worth of pixels, so that the table stays small
+    rng = np.random.default_rng(5)
+    x, y = np.linspace(1.0, 2.0, 6), np.geomspace(1.0, 100.0, 30)    # 6 <= 8 columns; 30 rows in cells of 4
+    X_, Y_ = np.meshgrid(x, y, indexing="ij")
+    table = _random_results(rng, X_.ravel(), Y_.ravel())
+    fig = plot_flutter_map(table, "s.x", "s.y", scales={"s.y": "log"})
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    ix, iy = np.searchsorted(x, table["s.x"]), np.searchsorted(y, table["s.y"])
+    shape = (8, 6)                                                   # ceil(30 / 4) rows
+    values, codes = _expected_cells(table, ix, iy // 4, shape, legend)
+    (cells,) = artists_by_gid(fig)["flutter speed cells"]
+    np.testing.assert_array_equal(np.ma.filled(cells.get_array(), np.nan).reshape(shape), values)
+    (regions,) = artists_by_gid(fig)["status cells"]
+    np.testing.assert_array_equal(np.ma.filled(regions.get_array(), np.nan).reshape(shape), codes)
+    # A cell is the union of its designs' cells: the geometric midpoints of every fourth row.
+    edges = cells.get_coordinates()[:, 0, 1]
+    np.testing.assert_allclose(edges[1:-1], np.sqrt(y[3:-1:4] * y[4::4]), rtol=1e-12)
+    # The colour levels span every design's flutter speed, not only the cells' smallest.
+    bar = next(a for a in fig.axes if a.get_ylabel() == "flutter speed U_F [m/s]")
+    flutter = table["flutter_speed"][table["flutter_speed"] > 0]
+    assert bar.get_yticks()[-1] >= flutter.max() and bar.get_yticks()[0] <= flutter.min()
+
+
+def test_scattered_designs_more_than_pixels_fill_a_grid_of_pixel_cells(monkeypatch):
+    monkeypatch.setattr(maps, "MAX_CELLS", 8)  # so 65 designs or more are more than the 64 cells
+    rng = np.random.default_rng(8)
+    table = _random_results(rng, rng.uniform(0.0, 4.0, 400), rng.uniform(1.0, 1000.0, 400))
+    fig = plot_flutter_map(table, "s.x", "s.y", scales={"s.y": "log"})
+    assert "flutter speed points" not in artists_by_gid(fig)
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    # Eight equal cells over each range (in log10 on the log axis), the top edge in the last cell.
+    lx, ly = table["s.x"].to_numpy(), np.log10(table["s.y"].to_numpy())
+    cx = np.minimum(((lx - lx.min()) / (lx.max() - lx.min()) * 8).astype(int), 7)
+    cy = np.minimum(((ly - ly.min()) / (ly.max() - ly.min()) * 8).astype(int), 7)
+    values, codes = _expected_cells(table, cx, cy, (8, 8), legend)
+    (cells,) = artists_by_gid(fig)["flutter speed cells"]
+    np.testing.assert_array_equal(np.ma.filled(cells.get_array(), np.nan).reshape(8, 8), values)
+    (regions,) = artists_by_gid(fig)["status cells"]
+    np.testing.assert_array_equal(np.ma.filled(regions.get_array(), np.nan).reshape(8, 8), codes)

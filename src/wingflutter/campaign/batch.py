@@ -192,12 +192,10 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
             # Without damping the frequencies coalesce exactly at a flutter crossing.
             mech[crossed] = 2
             has_flutter = has_flutter & ~crossed
-        flutter = np.flatnonzero(has_flutter)
-        for start in range(0, flutter.size, MECHANISM_BLOCK):
-            idx = flutter[start:start + MECHANISM_BLOCK]
-            # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
-            hard = coalesces(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]), tol[idx])
-            mech[idx] = np.where(hard, 2, 1)
+        idx = np.flatnonzero(has_flutter)
+        # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
+        hard = coalesces(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]), tol[idx])
+        mech[idx] = np.where(hard, 2, 1)
     speed, divergence, hi = speed * unit, _divergence(q) * unit, hi * unit
     return {"flutter_speed": speed, "flutter_frequency": omega * form.frequency_unit, "divergence_speed": divergence,
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
@@ -335,21 +333,23 @@ def coalesces(c: Quartic, lo, hi, tol) -> np.ndarray:
         at_end = separation_ratio(c.take(undecided), hi[undecided, None])[:, 0] <= g_tol[undecided]
         out[undecided] = at_end
         rest = undecided[~at_end]
-        if rest.size:
-            out[rest] = closest_relative_separation(c.take(rest), lo[rest], hi[rest]) <= tol[rest]
+        # The search in blocks of MECHANISM_BLOCK designs: its grids are (designs, COARSE_POINTS).
+        for start in range(0, rest.size, MECHANISM_BLOCK):
+            idx = rest[start:start + MECHANISM_BLOCK]
+            out[idx] = closest_relative_separation(c.take(idx), lo[idx], hi[idx]) <= tol[idx]
     return out
 
 
 def separated_throughout(c: Quartic, lo, hi, g_tol) -> np.ndarray:
     """True where the separation ratio g exceeds ``g_tol`` at every speed of [lo, hi] [m/s], proven in closed form.
 
-    Write the shifted quartic's roots (:func:`separation_ratio`) as :math:`\pm\tau \pm i\omega_j`
-    (the shift makes the two decay rates opposite), :math:`a = \omega_1^2`, :math:`b = \omega_2^2`,
-    :math:`t = \tau^2 \ge 0`. Matching coefficients gives :math:`P = a + b - 2t` and
-    :math:`R = (t + a)(t + b)`, and :math:`g \le G` is :math:`ab \ge \rho^2 (a + b)^2` with
-    :math:`\rho = (1 - G) / (2(1 + G))`, i.e. :math:`\varphi(t) = R - tP - 3t^2 - \rho^2(P + 2t)^2 \ge 0`.
-    Where :math:`P > 0`, :math:`\varphi` decreases for :math:`t \ge 0`, so :math:`\varphi(t) \le
-    H = R - \rho^2 P^2`: where :math:`P > 0` and :math:`H < 0` the frequencies are apart by more than
+    Write the shifted quartic's roots (:func:`separation_ratio`) as :math:`\\pm\\tau \\pm i\\omega_j`
+    (the shift makes the two decay rates opposite), :math:`a = \\omega_1^2`, :math:`b = \\omega_2^2`,
+    :math:`t = \\tau^2 \\ge 0`. Matching coefficients gives :math:`P = a + b - 2t` and
+    :math:`R = (t + a)(t + b)`, and :math:`g \\le G` is :math:`ab \\ge \\rho^2 (a + b)^2` with
+    :math:`\\rho = (1 - G) / (2(1 + G))`, i.e. :math:`\\varphi(t) = R - tP - 3t^2 - \\rho^2(P + 2t)^2 \\ge 0`.
+    Where :math:`P > 0`, :math:`\\varphi` decreases for :math:`t \\ge 0`, so :math:`\\varphi(t) \\le
+    H = R - \\rho^2 P^2`: where :math:`P > 0` and :math:`H < 0` the frequencies are apart by more than
     the tolerance whatever the damping (and where the roots are not two complex pairs, g is inf).
     P is linear and H quadratic in :math:`W = U^2`, so both signs hold on the whole interval when
     they hold at its ends and, for H, at its vertex: a certificate, not a sampling.

@@ -600,14 +600,30 @@ def _plain(value):
     return value if isinstance(value, str) else float(value)
 
 
-def read_results(path):
-    """The results table of a run as a DataFrame (Parquet, CSV or NetCDF by suffix)."""
+def read_results(path, columns=None, categories: bool = False, where: dict | None = None):
+    """The results table of a run as a DataFrame (Parquet, CSV or NetCDF by suffix).
+
+    ``columns`` only, if given (Parquet and CSV read no other); with ``categories`` the text
+    columns of a Parquet table are read as pandas categoricals (their dictionary codes: a fraction
+    of the memory and time of strings); with ``where`` (column -> value) only the rows holding
+    exactly those values (a Parquet table is filtered as it is read, row group by row group).
+    """
+    frame = _read_results(Path(path), columns, categories, where or {})
+    if where and Path(path).suffix != ".parquet":
+        keep = np.ones(len(frame), dtype=bool)
+        for key, value in where.items():
+            keep &= (frame[key] == value).to_numpy()
+        frame = frame[keep]
+    return frame
+
+
+def _read_results(path: Path, columns, categories: bool, where: dict):
     import pandas as pd
 
-    path = Path(path)
     if path.suffix == ".csv":
         header = pd.read_csv(path, nrows=0).columns
-        frame = pd.read_csv(path, index_col="design", keep_default_na=False, na_values=[""],
+        use = None if columns is None else [DESIGN, *columns]
+        frame = pd.read_csv(path, index_col=DESIGN, keep_default_na=False, na_values=[""], usecols=use,
                             dtype={name: "string" for name in TEXT_COLUMNS if name in header and name != "notes"})
         # CSV cannot tell an empty string (the mechanism of an invalid design) from a missing value.
         for name in ("mechanism", "clearance_critical"):
@@ -620,5 +636,9 @@ def read_results(path):
         from wingflutter.campaign.netcdf import from_dataset
 
         with xarray.open_dataset(path) as dataset:
-            return from_dataset(dataset.load())
-    return pd.read_parquet(path)
+            frame = from_dataset(dataset.load())
+        return frame if columns is None else frame[list(columns)]
+    text = [name for name in TEXT_COLUMNS if columns is None or name in columns] if categories else None
+    filters = [(key, "==", value) for key, value in where.items()] or None
+    return pd.read_parquet(path, columns=None if columns is None else list(columns), read_dictionary=text,
+                           filters=filters)

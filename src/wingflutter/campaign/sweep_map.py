@@ -49,6 +49,31 @@ class MapSpec:
     threshold: float | None = None
 
 
+def map_columns(definition: SweepDefinition, spec: MapSpec) -> list[str]:
+    """The columns of the results table a map of ``spec`` reads: the swept keys (the axes, panels and the keys held
+    at their middle value), the status and the quantity (with the clearance marks' columns)."""
+    quantity = ["flutter_speed", "status"]
+    if spec.quantity == "clearance_margin":
+        quantity += ["clearance_margin", "clearance_critical", "cleared"]
+    return [*definition.keys, *quantity]
+
+
+def held_values(definition: SweepDefinition, spec: MapSpec) -> dict:
+    """The value each further numeric swept key is held at on the map: the middle of its distinct values (the
+    lower of two middles), as :func:`wingflutter.plotting.maps.middle_values` finds it in the whole table; only
+    the designs that hold these values are read for the map."""
+    held = {}
+    for key in definition.numeric_keys:
+        if key in (spec.x, spec.y):
+            continue
+        for axis in definition.axes:
+            if key in axis.keys:
+                values = np.unique(axis.values[:, axis.keys.index(key)].astype(float))
+                if values.size > 1:
+                    held[key] = float(values[(values.size - 1) // 2])
+    return held
+
+
 def distinct_values(definition: SweepDefinition, key: str) -> int:
     """Number of distinct values of swept ``key`` (a list such as [0.5, 0.5] spans no map axis)."""
     for axis in definition.axes:
@@ -137,4 +162,4 @@ def fixed_text(definition: SweepDefinition, envelope: bool = False) -> str:
     return ", ".join(parts)
 
 
-__all__ = ["MapSpec", "clearance_spec", "distinct_values", "key_scale", "map_keys", "map_spec"]
+__all__ = ["MapSpec", "clearance_spec", "distinct_values", "held_values", "key_scale", "map_columns", "map_keys", "map_spec"]

@@ -16,8 +16,6 @@ EXIT_INTERRUPTED = 130
 # A run that failed, not bad input (2): its workers kept dying or its Dask cluster was lost; its
 # finished chunks can be resumed.
 EXIT_WORKER_DIED = 1
-# The automatic map reads the whole table into memory and contours it: beyond this it is skipped.
-MAP_MAX_DESIGNS = 1_000_000
 MAP_NAME = "flutter_map.png"
 CLEARANCE_MAP_NAME = "clearance_map.png"
 
@@ -36,18 +34,21 @@ def write_map(definition, table_path: Path, out: Path, clearance: bool = False) 
     import re
 
     from wingflutter.campaign.runner import read_results
-    from wingflutter.campaign.sweep_map import clearance_spec, map_spec
+    from wingflutter.campaign.sweep_map import clearance_spec, held_values, map_columns, map_spec
     from wingflutter.io.export import save_figure_atomic
     from wingflutter.io.tempfiles import remove_temporaries
     from wingflutter.plotting.maps import plot_flutter_map
 
     spec = clearance_spec(definition) if clearance else map_spec(definition)
-    if spec is None or definition.size > MAP_MAX_DESIGNS:
+    if spec is None:
         return None
     name = CLEARANCE_MAP_NAME if clearance else MAP_NAME
     # The caller holds the folder's lock: a temporary map is a killed run's.
     remove_temporaries(out, re.escape(name), suffix=Path(name).suffix)
-    figure = plot_flutter_map(read_results(table_path), spec.x, spec.y, labels=spec.labels, scales=spec.scales,
+    # Only the columns and designs it draws; more designs than pixels are drawn aggregated (plotting.maps).
+    held = held_values(definition, spec)
+    table = read_results(table_path, map_columns(definition, spec), categories=True, where=held)
+    figure = plot_flutter_map(table, spec.x, spec.y, held=held, labels=spec.labels, scales=spec.scales,
                               title=spec.title, quantity=spec.quantity, threshold=spec.threshold)
     return save_figure_atomic(figure, out / name)
 
@@ -246,7 +247,6 @@ def _map_lines(definition, summary, out: Path) -> None:
             # designs) is a convenience lost, not a failed sweep.
             click.echo(f"map skipped: the designs cannot be contoured ({' '.join(str(exc).split())})")
             return
-        click.echo(f"wrote {figure}" if figure else
-                   f"map skipped: {definition.size:,} designs is more than the {MAP_MAX_DESIGNS:,} drawn automatically")
         if figure is None:
             return
+        click.echo(f"wrote {figure}")

@@ -16,7 +16,19 @@ bar with round ticks):
 A full grid is drawn cell by cell, one cell per design centred on it (on a log axis the cell
 edges are the geometric midpoints), so nothing is interpolated; scattered (random or
 Latin-hypercube) designs are contoured through a Delaunay triangulation of the flutter designs,
-the others drawn as markers of their status colour. One panel per value of a planform key when
+the others drawn as markers of their status colour.
+
+**More designs than pixels.** A panel's axes are about :data:`MAX_CELLS` pixels across, so finer
+detail cannot be seen. An axis of a grid with more values than that is drawn with cells of
+:func:`group_size` consecutive values each (the union of their cells, edges unchanged), and
+scattered designs more numerous than ``MAX_CELLS**2`` fill a grid of ``MAX_CELLS`` equal cells
+per axis (equal in log10 on a log axis) over their range. A cell that holds several designs shows
+the **smallest** value of the quantity among them (the lowest flutter speed, the smallest
+clearance margin: the conservative reading); a cell where no design has one takes the status
+most of its designs share (a tie goes to the status named first in the legend); a cell without
+any design is left blank; a marker is drawn at a cell's design of smallest value, if that design has it. The colour levels
+span the values of all the designs shown, aggregated or not. Drawing ten million designs so costs
+little more than drawing a million. One panel per value of a planform key when
 one is swept (any column named ``*.planform``), in the order of the sweep. Other swept keys are
 held at their middle value, which the title says.
 
@@ -59,6 +71,9 @@ LOG_TICKS = (1.0, 2.0, 5.0)
 """Labelled ticks per decade of a log axis."""
 NO_CRITICAL = "none"
 """``clearance_critical`` of a design whose margin is a lower bound."""
+MAX_CELLS = 512
+"""Most cells drawn along an axis of a panel: about its pixels (a panel is 4.4 in wide, saved at
+120 dpi: 528 pixels), so that coarser cells lose nothing the figure could show."""
 
 
 @dataclass(frozen=True)
@@ -142,7 +157,11 @@ def mapped_values(table, quantity: Quantity) -> tuple[np.ndarray, np.ndarray]:
 def status_names(table) -> np.ndarray:
     """Status of every row: ``invalid input: <message>`` grouped as ``invalid input``, and a flutter
     speed of 0 (the results' mark of a design unstable from U -> 0+) as ``unstable from zero``."""
-    names = np.array([s.split(":", 1)[0] for s in table["status"].astype(str)], dtype=object)
+    import pandas as pd
+
+    # Split the distinct statuses only (a sweep has a handful, whatever its size).
+    codes, distinct = pd.factorize(table["status"], use_na_sentinel=False)
+    names = np.array([str(s).split(":", 1)[0] for s in distinct], dtype=object)[codes]
     with np.errstate(invalid="ignore"):
         zero = table["flutter_speed"].to_numpy(dtype=float) == 0.0
     names[(names == FLUTTER) & zero] = UNSTABLE_FROM_ZERO
@@ -168,6 +187,13 @@ def _edges(values: np.ndarray, scale: str) -> np.ndarray:
     return np.exp(edges) if scale == "log" else edges
 
 
+def _in_order(values) -> list:
+    """The distinct ``values`` in their order of appearance (a hash table: fast on millions of rows)."""
+    import pandas as pd
+
+    return list(pd.unique(np.asarray(values, dtype=object)))
+
+
 def _status_colours(statuses) -> dict:
     extra = iter(OTHER_STATUS_COLOURS * (1 + len(statuses)))
     return {s: STATUS_COLOURS.get(s) or next(extra) for s in statuses}
@@ -180,30 +206,128 @@ def _draw(ax, part, x: str, y: str, norm, cmap, colours: dict, scales: dict, qua
     if xs.size < 3:
         ax.text(0.5, 0.5, "fewer than 3 designs here", ha="center", va="center", transform=ax.transAxes)
         return None
+    ux, uy = _distinct(xs), _distinct(ys)
+    if ux.size * uy.size == xs.size and ux.size > 1 and uy.size > 1:
+        ix, iy = np.searchsorted(ux, xs), np.searchsorted(uy, ys)
+        kx, ky = group_size(ux.size), group_size(uy.size)
+        ex, ey = _edges(ux, scales.get(x) or "linear"), _edges(uy, scales.get(y) or "linear")
+        cells = _Cells(ix // kx, iy // ky, _group_edges(ex, kx), _group_edges(ey, ky))
+        return _draw_cells(ax, cells, xs, ys, speed, status, norm, cmap, colours, quantity.name, marks, part)
+    if xs.size > MAX_CELLS * MAX_CELLS:
+        (ix, ex), (iy, ey) = (_bins(v, scales.get(key) or "linear") for v, key in ((xs, x), (ys, y)))
+        cells = _Cells(ix, iy, ex, ey)
+        return _draw_cells(ax, cells, xs, ys, speed, status, norm, cmap, colours, quantity.name, marks, part)
+    _draw_marks(ax, xs, ys, speed, marks, part)
+    return _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours, quantity.name)
+
+
+def group_size(values: int) -> int:
+    """Consecutive grid values per cell along an axis of ``values`` values: 1 up to :data:`MAX_CELLS`, else
+    the fewest that leave at most :data:`MAX_CELLS` cells."""
+    return -(-values // MAX_CELLS)
+
+
+def _distinct(values: np.ndarray) -> np.ndarray:
+    """Sorted distinct values (a hash table and a sort of the distinct values only: ``np.unique`` sorts them all)."""
+    import pandas as pd
+
+    return np.sort(pd.unique(values))
+
+
+def _group_edges(edges: np.ndarray, k: int) -> np.ndarray:
+    """Edges of cells of ``k`` consecutive cells of ``edges``: every k-th edge and the last."""
+    grouped = edges[::k]
+    return grouped if (edges.size - 1) % k == 0 else np.append(grouped, edges[-1])
+
+
+@dataclass(frozen=True)
+class _Cells:
+    """The cell of every design (column ``ix``, row ``iy``) and the cell edges along x and y."""
+
+    ix: np.ndarray
+    iy: np.ndarray
+    x_edges: np.ndarray
+    y_edges: np.ndarray
+
+
+def _bins(values: np.ndarray, scale: str) -> tuple[np.ndarray, np.ndarray]:
+    """Cell of each of scattered ``values`` among :data:`MAX_CELLS` equal cells over their range (in log10 on a log
+    axis), and the cell edges."""
+    v = np.log10(values) if scale == "log" else values
+    lo, hi = float(v.min()), float(v.max())
+    edges = np.linspace(lo, hi if hi > lo else lo + 1.0, MAX_CELLS + 1)
+    index = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, MAX_CELLS - 1)
+    return index, 10.0 ** edges if scale == "log" else edges
+
+
+def cell_values(ix, iy, shape, values, status, names) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The aggregation rule of the module docstring, over cells of a (rows, columns) ``shape``.
+
+    Parameters
+    ----------
+    ix, iy : int arrays
+        Cell column and row of every design.
+    values : float array
+        The quantity of every design, NaN where it has none.
+    status : object array
+        The region of every design without a value (:func:`mapped_values`).
+    names : list of str
+        The statuses drawn, in the order of the legend.
+
+    Returns
+    -------
+    grid : float array of ``shape``
+        Smallest value per cell, NaN where no design of the cell has one.
+    codes : float array of ``shape``
+        Index into ``names`` of the status most designs of the cell share, NaN where the cell has
+        a value, or no design with one of ``names``.
+    lowest : int array of ``shape``
+        The design (row of the inputs) of smallest value in each cell (the first in input order
+        on a tie), -1 where there is none.
+    """
+    cell = iy * shape[1] + ix
+    size = shape[0] * shape[1]
+    grid = np.full(size, np.nan)
+    np.fmin.at(grid, cell, values)
+    valued = np.isfinite(values)
+    lowest = np.full(size, -1)
+    first = np.flatnonzero(valued & (values == grid[cell]))[::-1]
+    lowest[cell[first]] = first
+    import pandas as pd
+
+    # Index into names per design, -1 for a status not drawn: looked up once per distinct status.
+    found, distinct = pd.factorize(np.asarray(status, dtype=object), use_na_sentinel=False)
+    lookup = {name: i for i, name in enumerate(names)}
+    code = np.array([lookup.get(s, -1) for s in distinct] or [-1], dtype=int)[found]
+    named = code >= 0
+    counts = np.bincount(cell[named] * max(len(names), 1) + code[named], minlength=size * max(len(names), 1))
+    counts = counts.reshape(size, max(len(names), 1))
+    codes = np.where((counts.max(axis=1) > 0) & np.isnan(grid), counts.argmax(axis=1), np.nan)
+    return grid.reshape(shape), codes.reshape(shape), lowest.reshape(shape)
+
+
+def _draw_cells(ax, cells: _Cells, xs, ys, speed, status, norm, cmap, colours, name, marks, part):
+    """Cells of a grid (one design each, or aggregated by the module docstring's rule); the mappable of the quantity."""
+    names = list(colours)
+    shape = (cells.y_edges.size - 1, cells.x_edges.size - 1)
+    grid, codes, lowest = cell_values(cells.ix, cells.iy, shape, speed, status, names)
+    if names:
+        ax.pcolormesh(cells.x_edges, cells.y_edges, np.ma.masked_invalid(codes),
+                      cmap=ListedColormap([colours[s] for s in names]), vmin=-0.5, vmax=len(names) - 0.5,
+                      gid="status cells")
+    if marks:
+        designs = np.sort(lowest[lowest >= 0])
+        _draw_marks(ax, xs[designs], ys[designs], speed[designs], marks, part.iloc[designs])
+    return ax.pcolormesh(cells.x_edges, cells.y_edges, np.ma.masked_invalid(grid), cmap=cmap, norm=norm,
+                         gid=f"{name} cells")
+
+
+def _draw_marks(ax, xs, ys, speed, marks: dict, part) -> None:
     for label, (marker, pick) in marks.items():
         chosen = pick(part) & np.isfinite(speed)
         if chosen.any():
             ax.scatter(xs[chosen], ys[chosen], marker=marker, color="k", s=14, linewidths=0.7, zorder=4,
                        gid=f"marks:{label}")
-    ux, uy = np.unique(xs), np.unique(ys)
-    if ux.size * uy.size == xs.size and ux.size > 1 and uy.size > 1:
-        return _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, scales.get(x), scales.get(y),
-                          quantity.name)
-    return _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours, quantity.name)
-
-
-def _draw_grid(ax, xs, ys, ux, uy, speed, status, norm, cmap, colours, x_scale, y_scale, name):
-    ix, iy = np.searchsorted(ux, xs), np.searchsorted(uy, ys)
-    grid = np.full((uy.size, ux.size), np.nan)
-    grid[iy, ix] = speed
-    ex, ey = _edges(ux, x_scale or "linear"), _edges(uy, y_scale or "linear")
-    names = list(colours)
-    if names:
-        codes = np.full((uy.size, ux.size), np.nan)
-        codes[iy, ix] = [names.index(s) if s in colours else np.nan for s in status]
-        ax.pcolormesh(ex, ey, np.ma.masked_invalid(codes), cmap=ListedColormap([colours[s] for s in names]),
-                      vmin=-0.5, vmax=len(names) - 0.5, gid="status cells")
-    return ax.pcolormesh(ex, ey, np.ma.masked_invalid(grid), cmap=cmap, norm=norm, gid=f"{name} cells")
 
 
 def _draw_scattered(ax, xs, ys, speed, status, norm, cmap, colours, name):
@@ -247,7 +371,8 @@ def _format_axis(ax, which: str, values: np.ndarray, label: str, scale: str) -> 
     return f"{label} [10^{power}]"
 
 
-def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: dict | None = None, levels=None,
+def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: dict | None = None,
+                     held: dict | None = None, levels=None,
                      cmap: str | None = None, labels: dict | None = None, scales: dict | None = None,
                      title: str | None = None, quantity: str = "flutter_speed", threshold: float | None = None):
     """Map of the flutter speed (or of another :data:`QUANTITIES` column) over swept keys ``x`` and ``y``.
@@ -263,6 +388,9 @@ def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: 
     where : dict, optional
         Values of the other swept keys to show (default: the middle value of each,
         :func:`middle_values`); named in the title.
+    held : dict, optional
+        The middle values of other swept keys at which ``table`` was already cut (only the
+        designs that hold them were read); named in the title as middle values.
     levels : sequence of float, optional
         Colour levels of the quantity (default: round numbers, :func:`flutter_levels`).
     cmap : str, optional
@@ -293,7 +421,7 @@ def plot_flutter_map(table, x: str, y: str, *, panel: str | None = None, where: 
             raise ValueError(f"{key!r} is not a column of the results table; columns: {', '.join(table.columns)}")
     panel = _panel_key(table, x, y, panel)
     others = [k for k in table.columns if k not in RESULT_COLUMNS and k not in (x, y, panel)]
-    middle = {k: v for k, v in middle_values(table, others).items() if k not in (where or {})}
+    middle = {k: v for k, v in {**middle_values(table, others), **(held or {})}.items() if k not in (where or {})}
     chosen = {**middle, **(where or {})}
     shown = _select(table, chosen)
     values = [None] if panel is None else _panel_values(table[panel])
@@ -358,7 +486,7 @@ def _fill(fig, axes, shown, x: str, y: str, panel, values, labels: dict, scales:
     quantity = colouring.quantity
     mapped, status = mapped_values(shown, quantity)
     bounds, colour_map, norm = colouring.norm(mapped)
-    colours = _status_colours([s for s in dict.fromkeys(status) if s != FLUTTER])
+    colours = _status_colours([s for s in _in_order(status) if s != FLUTTER])
     marks = colouring.marks()
     mappable = None
     for ax, value in zip(axes[0], values):
