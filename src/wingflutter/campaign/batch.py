@@ -50,6 +50,7 @@ from wingflutter.structure.section import section_mass_matrix, section_stiffness
 
 MECHANISMS = ("none", "soft", "hard", "")
 MODELS = ("steady", "quasi-steady")
+KERNELS = ("auto", "fused", "numpy")
 # Designs per block: the kernel runs about 600 element-wise numpy operations per block, so blocks
 # must be large enough that the per-call overhead (microseconds) is small beside the arithmetic,
 # and small enough (a few MB of temporaries) to stay in the processor's cache; 16384 is the
@@ -115,7 +116,7 @@ def section_matrices(*, semichord, mass_per_span, pitch_inertia, elastic_axis, c
 
 def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness,
                 density, lift_slope=2.0 * math.pi, speed_min=0.0, speed_max=250.0, model="quasi-steady",
-                apparent_mass=False, coalescence_tolerance=0.1, mechanism=True) -> BatchResult:
+                apparent_mass=False, coalescence_tolerance=0.1, mechanism=True, kernel="auto") -> BatchResult:
     """Exact flutter / divergence boundary of every design, vectorised.
 
     Parameters
@@ -136,6 +137,10 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
         epsilon_c of :class:`~wingflutter.flutter.classify.Classifier`.
     mechanism : bool
         Classify hard / soft (False leaves the mechanism at ``none``, for benchmarks of the boundary).
+    kernel : {"auto", "fused", "numpy"}
+        ``"fused"``: the compiled loop of :mod:`wingflutter.campaign.batch_fused` (needs numba, the
+        ``fast`` extra); ``"numpy"``: array operations; ``"auto"``: fused where numba is installed.
+        Both give the same results (see that module).
 
     Returns
     -------
@@ -147,6 +152,16 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel must be one of {KERNELS}, got {kernel!r}")
+    solve_block = _solve_block
+    if kernel != "numpy":
+        from wingflutter.campaign import batch_fused
+
+        if batch_fused.AVAILABLE:
+            solve_block = _solve_block_fused
+        elif kernel == "fused":
+            raise ValueError('kernel "fused" needs numba: pip install "wingflutter[fast]"')
     inputs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (
         semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness, density,
         lift_slope, speed_min, speed_max, coalescence_tolerance)))
@@ -154,8 +169,8 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
     out = {name: np.empty(n, dtype=dt) for name, dt in RESULT_DTYPES.items()}
     # Blocks of BLOCK designs: see its comment.
     for start in range(0, n, BLOCK):
-        block = _solve_block(*(x[start:start + BLOCK] for x in inputs), model=model, apparent_mass=apparent_mass,
-                             mechanism=mechanism)
+        block = solve_block(*(x[start:start + BLOCK] for x in inputs), model=model, apparent_mass=apparent_mass,
+                            mechanism=mechanism)
         for name, value in block.items():
             out[name][start:start + BLOCK] = value
     return BatchResult(**out)
@@ -199,6 +214,25 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
     speed, divergence, hi = speed * unit, _divergence(q) * unit, hi * unit
     return {"flutter_speed": speed, "flutter_frequency": omega * form.frequency_unit, "divergence_speed": divergence,
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
+
+
+def _solve_block_fused(*inputs, model, apparent_mass, mechanism) -> dict:
+    """:func:`_solve_block` by the compiled loop of :mod:`wingflutter.campaign.batch_fused`."""
+    from wingflutter.campaign.batch_fused import NEEDS_EIGENVALUES, solve_inputs
+
+    out = solve_inputs(np.array(inputs), model=model, apparent_mass=apparent_mass, mechanism=mechanism)
+    omega = out[:, 1]
+    eigen = np.flatnonzero(out[:, 6].astype(np.int64) & NEEDS_EIGENVALUES)
+    if eigen.size:
+        # The growing mode at speed_min, by numpy's eigenvalues as in _solve_block.
+        b, m, i_a, a, x_a, kh, ka, rho, cla, lo = (x[eigen] for x in inputs[:10])
+        form = normalised(*section_matrices(semichord=b, mass_per_span=m, pitch_inertia=i_a, elastic_axis=a,
+                                            cg_offset=x_a, plunge_stiffness=kh, pitch_stiffness=ka, density=rho,
+                                            lift_slope=cla, model=model, apparent_mass=apparent_mass))
+        omega[eigen] = growing_mode_frequency(*form.matrices(), lo / form.speed_unit) * form.frequency_unit
+    return {"flutter_speed": out[:, 0], "flutter_frequency": omega, "divergence_speed": out[:, 2],
+            "mechanism": out[:, 3].astype(np.int8), "status": out[:, 4].astype(np.int8),
+            "unstable_from_zero": out[:, 5] != 0.0}
 
 
 def _divergence(q: Quartic):
@@ -355,8 +389,9 @@ def separated_throughout(c: Quartic, lo, hi, g_tol) -> np.ndarray:
     they hold at its ends and, for H, at its vertex: a certificate, not a sampling.
     """
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        al, b0, b2 = c.a3 / c.a4, c.b0 / c.a4, c.b2 / c.a4
-        g1, g3, d0, d2, d4 = c.c1 / c.a4, c.c3 / c.a4, c.d0 / c.a4, c.d2 / c.a4, c.d4 / c.a4
+        inverse = 1.0 / c.a4
+        al, b0, b2 = c.a3 * inverse, c.b0 * inverse, c.b2 * inverse
+        g1, g3, d0, d2, d4 = c.c1 * inverse, c.c3 * inverse, c.d0 * inverse, c.d2 * inverse, c.d4 * inverse
         al2 = al * al
         p1 = b2 - 0.375 * al2
         r1 = d2 - 0.25 * al * g1 + 0.0625 * al2 * b0
