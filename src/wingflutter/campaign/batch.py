@@ -216,6 +216,20 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
 
 
+def prepare_kernel() -> None:
+    """Load the compiled kernel now, if numba is installed (the embedded engine calls this before it forks its
+    workers, which then start with it: numba's first call in a process costs about a second)."""
+    from wingflutter.campaign import batch_fused
+
+    if batch_fused.AVAILABLE:
+        solve_batch(**PROBE, kernel="fused")
+
+
+# One valid design (the Hodges & Pierce section): the kernel's first call.
+PROBE = dict(semichord=1.0, mass_per_span=77.0, pitch_inertia=18.5, elastic_axis=-0.2, cg_offset=0.1,
+             plunge_stiffness=3.1e4, pitch_stiffness=4.6e4, density=1.225)
+
+
 def _solve_block_fused(*inputs, model, apparent_mass, mechanism) -> dict:
     """:func:`_solve_block` by the compiled loop of :mod:`wingflutter.campaign.batch_fused`."""
     from wingflutter.campaign.batch_fused import NEEDS_EIGENVALUES, solve_inputs
@@ -379,28 +393,117 @@ def separated_throughout(c: Quartic, lo, hi, g_tol) -> np.ndarray:
 
     Write the shifted quartic's roots (:func:`separation_ratio`) as :math:`\\pm\\tau \\pm i\\omega_j`
     (the shift makes the two decay rates opposite), :math:`a = \\omega_1^2`, :math:`b = \\omega_2^2`,
-    :math:`t = \\tau^2 \\ge 0`. Matching coefficients gives :math:`P = a + b - 2t` and
-    :math:`R = (t + a)(t + b)`, and :math:`g \\le G` is :math:`ab \\ge \\rho^2 (a + b)^2` with
-    :math:`\\rho = (1 - G) / (2(1 + G))`, i.e. :math:`\\varphi(t) = R - tP - 3t^2 - \\rho^2(P + 2t)^2 \\ge 0`.
-    Where :math:`P > 0`, :math:`\\varphi` decreases for :math:`t \\ge 0`, so :math:`\\varphi(t) \\le
-    H = R - \\rho^2 P^2`: where :math:`P > 0` and :math:`H < 0` the frequencies are apart by more than
-    the tolerance whatever the damping (and where the roots are not two complex pairs, g is inf).
-    P is linear and H quadratic in :math:`W = U^2`, so both signs hold on the whole interval when
-    they hold at its ends and, for H, at its vertex: a certificate, not a sampling.
+    :math:`t = \\tau^2 \\ge 0`. Matching coefficients gives :math:`P = a + b - 2t`,
+    :math:`Q^2 = 4t(a - b)^2` and :math:`R = (t + a)(t + b)`: t is the one root :math:`t \\ge 0` of
+    :math:`F(t) = 64t^3 + 32Pt^2 + 4(P^2 - 4R)t - Q^2` (Ferrari's resolvent, :math:`m = 4t`), with
+    F < 0 on [0, t). And :math:`g \\le G` is :math:`ab \\ge \\rho^2 (a + b)^2`, :math:`\\rho = (1 - G) /
+    (2(1 + G))`, i.e. :math:`h(t) = (3 + 4\\rho^2)t^2 + kPt - H \\le 0` with :math:`k = 1 + 4\\rho^2` and
+    :math:`H = R - \\rho^2P^2`. Where the roots are not two complex pairs, g is inf. Two
+    certificates, each over the whole interval (not a sampling), in :math:`W = U^2`, where P is
+    linear, H quadratic, :math:`Q^2` cubic:
+
+    1. *Apart undamped*: where P > 0 and H < 0, h > 0 for every :math:`t \\ge 0`. Both signs hold
+       on the interval when they hold at its ends and, for H, at its vertex.
+    2. *Apart with the damping*: where P > 0 and :math:`H \\ge 0`, h > 0 beyond its root
+       :math:`t_+ \\le \\tau = H / (kP)` (as :math:`\\sqrt{x^2 + y} \\le x + y / (2x)`), and
+       :math:`t > \\tau` where :math:`F(\\tau) < 0`, that is where the sextic
+       :math:`\\Gamma = (kP)^3 F(\\tau) = 64H^3 + 32kP^2H^2 + 4k^2P^2(P^2 - 4R)H - k^3P^3Q^2` is negative.
+       The interval is cut at the roots of H; on each piece where :math:`H \\ge 0`, P > 0 at its
+       ends and every Bernstein coefficient of :math:`\\Gamma` on it negative prove it.
     """
+    poly = _ResolventPolynomials(c, g_tol)
+    w_lo, w_hi = lo * lo, hi * hi
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        inverse = 1.0 / c.a4
-        al, b0, b2 = c.a3 * inverse, c.b0 * inverse, c.b2 * inverse
-        g1, g3, d0, d2, d4 = c.c1 * inverse, c.c3 * inverse, c.d0 * inverse, c.d2 * inverse, c.d4 * inverse
-        al2 = al * al
-        p1 = b2 - 0.375 * al2
-        r1 = d2 - 0.25 * al * g1 + 0.0625 * al2 * b0
-        r2 = d4 - 0.25 * al * g3 + 0.0625 * al2 * b2 - 0.01171875 * al2 * al2
-        rho2 = (0.5 * (1.0 - g_tol) / (1.0 + g_tol)) ** 2
-        h0, h1, h2 = d0 - rho2 * b0 * b0, r1 - 2.0 * rho2 * b0 * p1, r2 - rho2 * p1 * p1
-        w_lo, w_hi = lo * lo, hi * hi
-        top = np.maximum(h0 + w_lo * (h1 + w_lo * h2), h0 + w_hi * (h1 + w_hi * h2))
+        apart = poly.apart_undamped(w_lo, w_hi)
+        rest = np.flatnonzero(~apart)
+        if rest.size:
+            apart[rest] = _ResolventPolynomials(c.take(rest), g_tol[rest]).apart_damped(w_lo[rest], w_hi[rest])
+    return apart
+
+
+class _ResolventPolynomials:
+    """P, R, H and :math:`Q^2` of :func:`separated_throughout` as polynomials in W (ascending coefficients)."""
+
+    def __init__(self, c: Quartic, g_tol) -> None:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            inverse = 1.0 / c.a4
+            al, b0, b2 = c.a3 * inverse, c.b0 * inverse, c.b2 * inverse
+            g1, g3, d0, d2, d4 = c.c1 * inverse, c.c3 * inverse, c.d0 * inverse, c.d2 * inverse, c.d4 * inverse
+            al2 = al * al
+            p1 = b2 - 0.375 * al2
+            r1 = d2 - 0.25 * al * g1 + 0.0625 * al2 * b0
+            r2 = d4 - 0.25 * al * g3 + 0.0625 * al2 * b2 - 0.01171875 * al2 * al2
+            self.rho2 = (0.5 * (1.0 - g_tol) / (1.0 + g_tol)) ** 2
+            self.p, self.r = (b0, p1), (d0, r1, r2)
+            self.h = (d0 - self.rho2 * b0 * b0, r1 - 2.0 * self.rho2 * b0 * p1, r2 - self.rho2 * p1 * p1)
+            k0, k1 = g1 - 0.5 * al * b0, g3 - 0.5 * al * b2 + 0.125 * al2 * al
+            self.q2 = (0.0 * k0, k0 * k0, 2.0 * k0 * k1, k1 * k1)
+
+    def apart_undamped(self, w_lo, w_hi) -> np.ndarray:
+        """Certificate 1 of :func:`separated_throughout` on [w_lo, w_hi]."""
+        h0, h1, h2 = self.h
+        top = np.maximum(_value(self.h, w_lo), _value(self.h, w_hi))
         vertex = -0.5 * h1 / h2
         inside = (h2 < 0.0) & (vertex > w_lo) & (vertex < w_hi)
-        top = np.where(inside, np.maximum(top, h0 + vertex * (h1 + vertex * h2)), top)
-        return (top < 0.0) & (b0 + p1 * w_lo > 0.0) & (b0 + p1 * w_hi > 0.0)
+        top = np.where(inside, np.maximum(top, _value(self.h, vertex)), top)
+        return (top < 0.0) & (_value(self.p, w_lo) > 0.0) & (_value(self.p, w_hi) > 0.0)
+
+    def apart_damped(self, w_lo, w_hi) -> np.ndarray:
+        """Certificate 2 of :func:`separated_throughout` on [w_lo, w_hi]."""
+        k = 1.0 + 4.0 * self.rho2
+        p2, h2 = _times(self.p, self.p), _times(self.h, self.h)
+        e = _plus(p2, [-4.0 * x for x in self.r])
+        gamma = _plus(_plus([64.0 * x for x in _times(h2, self.h)], [32.0 * k * x for x in _times(p2, h2)]),
+                      _plus([4.0 * k * k * x for x in _times(_times(p2, e), self.h)],
+                            [-(k * k * k) * x for x in _times(_times(p2, self.p), self.q2)]))
+        (r1, r2), _ = quadratic_roots(*self.h)
+        cuts = np.sort(np.stack([w_lo, np.clip(np.where(np.isnan(r1), w_hi, r1), w_lo, w_hi),
+                                 np.clip(np.where(np.isnan(r2), w_hi, r2), w_lo, w_hi), w_hi]), axis=0)
+        apart = np.ones(np.shape(w_lo), dtype=bool)
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            needed = _value(self.h, 0.5 * (a + b)) >= 0.0
+            proven = (_value(self.p, a) > 0.0) & (_value(self.p, b) > 0.0) & _bernstein_negative(gamma, a, b)
+            apart &= ~needed | proven
+        return apart
+
+
+def _value(coefficients, w):
+    """A polynomial (ascending coefficients) at w, by Horner's rule."""
+    out = coefficients[-1]
+    for x in coefficients[-2::-1]:
+        out = out * w + x
+    return out
+
+
+def _times(a, b) -> list:
+    """The product of two polynomials (ascending coefficients)."""
+    out = [None] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] = x * y if out[i + j] is None else out[i + j] + x * y
+    return out
+
+
+def _plus(a, b) -> list:
+    """The sum of two polynomials of equal degree."""
+    return [x + y for x, y in zip(a, b)]
+
+
+def _bernstein_negative(coefficients, a, b) -> np.ndarray:
+    """True where every Bernstein coefficient of the polynomial on [a, b] is negative (so is the polynomial there)."""
+    c = list(coefficients)
+    n = len(c) - 1
+    # Taylor shift to a (synthetic division), then W = a + (b - a) s.
+    for i in range(n):
+        for j in range(n - 1, i - 1, -1):
+            c[j] = c[j] + a * c[j + 1]
+    width, scale = b - a, 1.0
+    for j in range(n + 1):
+        c[j], scale = c[j] * scale, scale * width
+    negative = np.ones(np.shape(a), dtype=bool)
+    for k in range(n + 1):
+        value = c[0]
+        for j in range(1, k + 1):
+            value = value + (math.comb(k, j) / math.comb(n, j)) * c[j]
+        negative &= value < 0.0
+    return negative

@@ -36,13 +36,21 @@ AVAILABLE = numba is not None
 #: Bit of the ``flags`` output: the growing-mode frequency at speed_min is for numpy to compute.
 NEEDS_EIGENVALUES = 1
 _FLUTTER, _UNSTABLE_FROM_ZERO, _NO_FLUTTER, _DIVERGENCE_FIRST = 0, 1, 2, 3
+# batch._bernstein_negative's weights C(k, j) / C(6, j) of the sextic.
+_BERNSTEIN = np.array([[math.comb(k, j) / math.comb(6, j) if j <= k else 0.0 for j in range(7)] for k in range(7)])
 
 
-def _jit(func):
-    """Compiled with numpy's floating-point semantics (a division by zero gives inf or NaN, never an error)."""
+def _jit(func=None, *, cache=False):
+    """Compiled with numpy's floating-point semantics (a division by zero gives inf or NaN, never an error).
+
+    Only the entry point is cached (``cache=True``): its cached machine code holds the functions
+    it calls, so a new process loads one file instead of compiling.
+    """
+    if func is None:
+        return lambda f: _jit(f, cache=cache)
     if numba is None:
         return func
-    return numba.njit(cache=True, error_model="numpy", nogil=True)(func)
+    return numba.njit(cache=cache, error_model="numpy", nogil=True)(func)
 
 
 if numba is not None:
@@ -244,8 +252,9 @@ def _closest_relative_separation(q, lo, hi):
 
 
 @_jit
-def _separated_throughout(q, lo, hi, g_tol):
-    # batch.separated_throughout of one design.
+def _resolvent_polynomials(q, g_tol):
+    # batch._ResolventPolynomials: rho^2, P (p0, p1), R (r0, r1, r2), H (h0, h1, h2), Q^2 (k0, k1 of
+    # Q^2 = W (k0 + k1 W)^2) in W.
     inverse = 1.0 / q[0]
     al, b0, b2 = q[1] * inverse, q[2] * inverse, q[3] * inverse
     g1, g3, d0, d2, d4 = q[4] * inverse, q[5] * inverse, q[6] * inverse, q[7] * inverse, q[8] * inverse
@@ -256,12 +265,80 @@ def _separated_throughout(q, lo, hi, g_tol):
     rho = 0.5 * (1.0 - g_tol) / (1.0 + g_tol)
     rho2 = rho * rho
     h0, h1, h2 = d0 - rho2 * b0 * b0, r1 - 2.0 * rho2 * b0 * p1, r2 - rho2 * p1 * p1
+    k0, k1 = g1 - 0.5 * al * b0, g3 - 0.5 * al * b2 + 0.125 * al2 * al
+    return rho2, b0, p1, d0, r1, r2, h0, h1, h2, k0, k1
+
+
+@_jit
+def _value(c, w):
+    out = c[c.size - 1]
+    for i in range(c.size - 2, -1, -1):
+        out = out * w + c[i]
+    return out
+
+
+@_jit
+def _times(a, b):
+    out = np.zeros(a.size + b.size - 1)
+    for i in range(a.size):
+        for j in range(b.size):
+            out[i + j] = out[i + j] + a[i] * b[j]
+    return out
+
+
+@_jit
+def _bernstein_negative(coefficients, a, b):
+    # batch._bernstein_negative of one design.
+    c = coefficients.copy()
+    n = c.size - 1
+    for i in range(n):
+        for j in range(n - 1, i - 1, -1):
+            c[j] = c[j] + a * c[j + 1]
+    width, scale = b - a, 1.0
+    for j in range(n + 1):
+        c[j], scale = c[j] * scale, scale * width
+    for k in range(n + 1):
+        value = c[0]
+        for j in range(1, k + 1):
+            value = value + _BERNSTEIN[k, j] * c[j]
+        if not value < 0.0:
+            return False
+    return True
+
+
+@_jit
+def _separated_throughout(q, lo, hi, g_tol):
+    # batch.separated_throughout of one design: certificate 1, else certificate 2.
+    rho2, p0, p1, r0, r1, r2, h0, h1, h2, k0, k1 = _resolvent_polynomials(q, g_tol)
     w_lo, w_hi = lo * lo, hi * hi
     top = _maximum(h0 + w_lo * (h1 + w_lo * h2), h0 + w_hi * (h1 + w_hi * h2))
     vertex = -0.5 * h1 / h2
     if (h2 < 0.0) and (vertex > w_lo) and (vertex < w_hi):
         top = _maximum(top, h0 + vertex * (h1 + vertex * h2))
-    return (top < 0.0) and (b0 + p1 * w_lo > 0.0) and (b0 + p1 * w_hi > 0.0)
+    if (top < 0.0) and (p0 + p1 * w_lo > 0.0) and (p0 + p1 * w_hi > 0.0):
+        return True
+    return _apart_damped(rho2, np.array([p0, p1]), np.array([r0, r1, r2]), np.array([h0, h1, h2]),
+                         np.array([0.0 * k0, k0 * k0, 2.0 * k0 * k1, k1 * k1]), w_lo, w_hi)
+
+
+@_jit
+def _apart_damped(rho2, p, r, h, q2, w_lo, w_hi):
+    # batch._ResolventPolynomials.apart_damped of one design.
+    k = 1.0 + 4.0 * rho2
+    p2, h2 = _times(p, p), _times(h, h)
+    e = p2 + (-4.0) * r
+    gamma = ((64.0 * _times(h2, h) + (32.0 * k) * _times(p2, h2))
+             + ((4.0 * k * k) * _times(_times(p2, e), h) + (-(k * k * k)) * _times(_times(p2, p), q2)))
+    r1, r2, _, _ = _quadratic_roots(h[0], h[1], h[2])
+    cuts = np.array([w_lo, min(max(w_hi if r1 != r1 else r1, w_lo), w_hi),
+                     min(max(w_hi if r2 != r2 else r2, w_lo), w_hi), w_hi])
+    cuts.sort()
+    for i in range(3):
+        a, b = cuts[i], cuts[i + 1]
+        if _value(h, 0.5 * (a + b)) >= 0.0:
+            if not ((_value(p, a) > 0.0) and (_value(p, b) > 0.0) and _bernstein_negative(gamma, a, b)):
+                return False
+    return True
 
 
 @_jit
@@ -442,7 +519,7 @@ def _design(inputs, rates, apparent_mass, steady, mechanism, out_f, i):
     out_f[i, 6] = flags
 
 
-@_jit
+@_jit(cache=True)
 def _solve(inputs, rates, apparent_mass, steady, mechanism, out):
     for i in range(inputs.shape[1]):
         _design(inputs, rates, apparent_mass, steady, mechanism, out, i)
