@@ -495,8 +495,7 @@ class TableWriter:
             if self._sink is None:
                 self._sink = pq.ParquetWriter(self._tmp, table.schema, **parquet_options(table.schema.names))
             self._sink.write_table(table, row_group_size=max(table.num_rows, 1))
-            # The index column too: to_pandas restores it from the pandas metadata only when selected.
-            self.summary.add(table.select([*self.summary.columns(table.schema.names), DESIGN]).to_pandas())
+            self.summary.add_table(table)
             return
         frame = self.chunks.frame(k)
         self.summary.add(frame)
@@ -560,6 +559,32 @@ class Summary:
             if self.lowest is None or flutter[i] < self.lowest:
                 self.lowest, self.where = float(flutter[i]), int(i)
                 self.parameters = {key: _plain(frame.at[i, key]) for key in self.keys}
+
+    def add_table(self, table) -> None:
+        """:meth:`add` of one chunk as a :class:`pyarrow.Table`: counted by Arrow where no notes or clearance are
+        read (the steady sweeps of millions of designs), else through pandas."""
+        if self.notes or self.cleared is not None:
+            # The index column too: to_pandas restores it from the pandas metadata only when selected.
+            self.add(table.select([*self.columns(table.schema.names), DESIGN]).to_pandas())
+            return
+        import pyarrow.compute as pc
+
+        status = table["status"].combine_chunks().dictionary_encode()
+        names = [statuses.INVALID if name.startswith(statuses.INVALID) else name for name in status.dictionary.to_pylist()]
+        counts = np.bincount(status.indices.to_numpy(), minlength=len(names))
+        for name, count in zip(names, counts):
+            if count:
+                self.counts[name] = self.counts.get(name, 0) + int(count)
+        if statuses.FLUTTER not in names:
+            return
+        speed = table["flutter_speed"].to_numpy()
+        flutter = status.indices.to_numpy() == names.index(statuses.FLUTTER)
+        if not flutter.any():
+            return
+        row = int(np.flatnonzero(flutter)[np.argmin(speed[flutter])])
+        if self.lowest is None or speed[row] < self.lowest:
+            self.lowest, self.where = float(speed[row]), int(pc.take(table[DESIGN], [row])[0].as_py())
+            self.parameters = {key: _plain(table[key][row].as_py()) for key in self.keys}
 
     def result(self) -> dict:
         """The fields of :class:`RunSummary` gathered (``counts``, ``lowest_*``, ``extra``, ``clearance``)."""

@@ -186,13 +186,17 @@ class ChunkStore:
 
 
 def frame_to_parquet_bytes(frame) -> bytes:
-    """Parquet bytes of one chunk table (one row group, encoded by :func:`parquet_options`)."""
+    """Parquet bytes of one chunk table (one row group, encoded by :func:`parquet_options`).
+
+    Without column statistics: a chunk is only ever read whole (the results table has them).
+    """
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     table = pa.Table.from_pandas(frame, preserve_index=True)
     buf = pa.BufferOutputStream()
-    pq.write_table(table, buf, row_group_size=max(table.num_rows, 1), **parquet_options(table.schema.names))
+    pq.write_table(table, buf, row_group_size=max(table.num_rows, 1), write_statistics=False,
+                   **parquet_options(table.schema.names))
     return buf.getvalue().to_pybytes()
 
 
