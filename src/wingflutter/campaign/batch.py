@@ -29,7 +29,14 @@ so does this solver, on [speed_min, U_F] (at speed_min alone for U_F = 0). Undam
 :math:`(\\omega_1-\\omega_2)^2/(\\omega_1+\\omega_2)^2` is read exactly from the roots of Ferrari's
 resolvent cubic (:func:`separation_ratio`, no eigenvalue solver); an exact frequency crossing is
 found in closed form (:func:`frequency_crossing`), and the smooth minimum on a coarse then a fine
-grid refined by a parabola (:func:`closest_relative_separation`).
+grid refined by a parabola (:func:`closest_relative_separation`). That search decides only the
+designs that two closed-form proofs leave open (:func:`coalesces`): frequencies apart by more
+than the tolerance over the whole range (:func:`separated_throughout`: soft), or already within
+it at U_F (hard).
+
+**Kernels.** With numba installed (the ``fast`` extra) each block runs as one compiled loop over
+designs (:mod:`wingflutter.campaign.batch_fused`), the same operations in the same order as the
+array operations here, which remain the path without numba (``solve_batch(kernel=...)``).
 
 Every array broadcasts over one leading axis of designs; the only Python loops run over blocks
 of :data:`BLOCK` designs (sized against numpy's per-call overhead and the cache), never over designs.

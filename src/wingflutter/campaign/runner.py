@@ -6,9 +6,10 @@ Designs ``[k c, (k + 1) c)`` form chunk ``k`` (chunk size ``c``). Each chunk is 
 size and each chunk's design range and SHA-256. A run holds the folder's lock throughout, and
 ``resume=True`` reuses only the chunks that verify, computing the rest
 (:mod:`wingflutter.campaign.store`); a resume with a different definition or chunk size is
-refused. The final table (``OUT/results.parquet``, ``.csv`` or ``.nc``) is assembled chunk by
-chunk from verified bytes, so memory is bounded by the chunk size (NetCDF excepted: xarray writes
-it from one in-memory dataset).
+refused. The final table (``OUT/results.parquet``, ``.csv`` or ``.nc``) is written while the
+chunks are computed, in design order, each chunk read back from its verified bytes as soon as the
+chunks before it are in (:class:`TableWriter`: one Parquet row group per chunk), so memory is
+bounded by the chunk size (NetCDF excepted: xarray writes it from one in-memory dataset).
 
 Chunks are computed by the embedded engine, worker processes on every core of this machine
 (:mod:`wingflutter.campaign.pool`, the default), in this process one after another (``local``),
