@@ -1,21 +1,24 @@
 """The steady / quasi-steady batch boundary compiled into one loop over designs (the ``fast`` extra).
 
-:func:`solve_entries` computes, design by design in compiled code, what
-:func:`wingflutter.campaign.batch.solve_batch` computes with numpy array operations from the same
-assembled matrices: the power-of-two scaling, the quartic and its cancellation snapping, the
-boundary polynomial P(W), the per-branch direction of each crossing, the instability from U -> 0+
-and its growing mode, instability at ``speed_min``, the divergence speed, the status and the
-hard / soft classification (:func:`~wingflutter.campaign.batch.coalesces`). Every function here
-is the scalar transcription of its numpy namesake in :mod:`wingflutter.numerics.hurwitz` or
-:mod:`wingflutter.campaign.batch`, operation for operation and in the same order, so that the two
-paths give the same numbers up to the last-bit differences of the math library's ``acos`` and
-``cos`` (``tests/campaign/test_batch_fused.py`` checks them equal on random designs of every
-status). One quantity is left to numpy: the frequency of the growing mode of a design unstable at
-``speed_min > 0`` (the eigenvalues of A(speed_min)), flagged in :data:`NEEDS_EIGENVALUES`.
+:func:`solve_inputs` computes, design by design in compiled code, what
+:func:`wingflutter.campaign.batch.solve_batch` computes with numpy array operations: the section's
+matrices (:func:`~wingflutter.campaign.batch.section_matrices`), the power-of-two scaling, the
+quartic and its cancellation snapping, the boundary polynomial P(W), the per-branch direction of
+each crossing, the instability from U -> 0+ and its growing mode, instability at ``speed_min``,
+the divergence speed, the status and the hard / soft classification
+(:func:`~wingflutter.campaign.batch.coalesces`). Every function here is the scalar transcription
+of its numpy namesake in :mod:`wingflutter.numerics.hurwitz`, :mod:`wingflutter.campaign.batch`,
+:mod:`wingflutter.aero.quasi_steady` or :mod:`wingflutter.structure.section`, operation for
+operation and in the same order, so that the two paths give the same numbers up to the last-bit
+differences of the math library's ``acos`` and ``cos`` (``tests/campaign/test_batch_fused.py``
+checks them equal on random designs of every status). One quantity is left to numpy: the
+frequency of the growing mode of a design unstable at ``speed_min > 0`` (the eigenvalues of
+A(speed_min)), flagged in :data:`NEEDS_EIGENVALUES`.
 
 Numba (``pip install "wingflutter[fast]"``) is optional: without it :data:`AVAILABLE` is False and
 the numpy path runs. The compiled code is cached beside this module (numba's ``cache=True``), so
-only the first run on a machine pays the compilation.
+only the first run on a machine pays the compilation (tens of seconds); a process's first call
+still pays numba's own start (about a second).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import math
 import numpy as np
 
 from wingflutter.campaign.batch import COARSE_POINTS, FINE_POINTS, FREQUENCY_FLOOR
+from wingflutter.campaign.status import CODES, DIVERGENCE_FIRST, FLUTTER, NO_FLUTTER, UNSTABLE_FROM_ZERO
 from wingflutter.numerics.hurwitz import CANCELLATION
 
 try:
@@ -35,7 +39,8 @@ except ImportError:  # the fast extra is not installed: the numpy path runs
 AVAILABLE = numba is not None
 #: Bit of the ``flags`` output: the growing-mode frequency at speed_min is for numpy to compute.
 NEEDS_EIGENVALUES = 1
-_FLUTTER, _UNSTABLE_FROM_ZERO, _NO_FLUTTER, _DIVERGENCE_FIRST = 0, 1, 2, 3
+_FLUTTER, _UNSTABLE_FROM_ZERO, _NO_FLUTTER, _DIVERGENCE_FIRST = (
+    int(CODES[name]) for name in (FLUTTER, UNSTABLE_FROM_ZERO, NO_FLUTTER, DIVERGENCE_FIRST))
 # batch._bernstein_negative's weights C(k, j) / C(6, j) of the sextic.
 _BERNSTEIN = np.array([[math.comb(k, j) / math.comb(6, j) if j <= k else 0.0 for j in range(7)] for k in range(7)])
 
@@ -421,7 +426,8 @@ def _assemble(b, m, i_a, a, x_a, kh, ka, rho, cla, rates, apparent_mass):
         c11, c12, c21, c22 = q * 1.0, q * lever, q * -arm, q * (-arm * lever)
     if apparent_mass:
         nc = math.pi * rho * (b * b)
-        m11, m12, m21, m22 = m11 + nc * 1.0, m12 + nc * (-b * a), m21 + nc * (-b * a), m22 + nc * ((b * b) * (0.125 + a * a))
+        m11, m12 = m11 + nc * 1.0, m12 + nc * (-b * a)
+        m21, m22 = m21 + nc * (-b * a), m22 + nc * ((b * b) * (0.125 + a * a))
         c11, c12, c21, c22 = c11 + nc * 0.0, c12 + nc * 1.0, c21 + nc * 0.0, c22 + nc * (b * (0.5 - a))
     return (m11, m12, m21, m22, c11, c12, c21, c22, kh, 0.0, 0.0, ka, q * 0.0, q * 1.0, q * 0.0, q * -arm)
 

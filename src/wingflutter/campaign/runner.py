@@ -50,8 +50,8 @@ from wingflutter.campaign.batch import MECHANISMS, solve_batch
 # analyse_one and design_status are this module's API too (benchmarks, tests).
 from wingflutter.campaign.per_design import (CLEARANCE_COLUMNS, RESULT_COLUMNS, TEXT_COLUMNS,  # noqa: F401
                                              analyse_designs, analyse_one, design_status)
-from wingflutter.campaign.store import (MANIFEST_NAME, ChunkInvalid, ChunkRecord, ChunkStore, Manifest,
-                                        DESIGN, ManifestUnreadable, frame_to_parquet_bytes, lock_folder, parquet_options,
+from wingflutter.campaign.store import (DESIGN, MANIFEST_NAME, ChunkInvalid, ChunkRecord, ChunkStore, Manifest,
+                                        ManifestUnreadable, frame_to_parquet_bytes, lock_folder, parquet_options,
                                         read_manifest, records_of, verified_records)
 from wingflutter.campaign.sweep_def import SweepDefinition, design_arrays
 from wingflutter.io.case import case_from_dict
