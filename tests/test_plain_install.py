@@ -24,7 +24,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OPTIONAL = ("dask", "distributed", "xarray", "h5netcdf", "h5py", "netCDF4")
+OPTIONAL = ("dask", "distributed", "xarray", "h5netcdf", "h5py", "netCDF4", "numba", "llvmlite")
 INSTALL_TIMEOUT = 900
 COMMAND_TIMEOUT = 600
 IGNORED_COPY = shutil.ignore_patterns(".git", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache",
