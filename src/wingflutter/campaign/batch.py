@@ -29,7 +29,14 @@ so does this solver, on [speed_min, U_F] (at speed_min alone for U_F = 0). Undam
 :math:`(\\omega_1-\\omega_2)^2/(\\omega_1+\\omega_2)^2` is read exactly from the roots of Ferrari's
 resolvent cubic (:func:`separation_ratio`, no eigenvalue solver); an exact frequency crossing is
 found in closed form (:func:`frequency_crossing`), and the smooth minimum on a coarse then a fine
-grid refined by a parabola (:func:`closest_relative_separation`).
+grid refined by a parabola (:func:`closest_relative_separation`). That search decides only the
+designs that two closed-form proofs leave open (:func:`coalesces`): frequencies apart by more
+than the tolerance over the whole range (:func:`separated_throughout`: soft), or already within
+it at U_F (hard).
+
+**Kernels.** With numba installed (the ``fast`` extra) each block runs as one compiled loop over
+designs (:mod:`wingflutter.campaign.batch_fused`), the same operations in the same order as the
+array operations here, which remain the path without numba (``solve_batch(kernel=...)``).
 
 Every array broadcasts over one leading axis of designs; the only Python loops run over blocks
 of :data:`BLOCK` designs (sized against numpy's per-call overhead and the cache), never over designs.
@@ -50,6 +57,7 @@ from wingflutter.structure.section import section_mass_matrix, section_stiffness
 
 MECHANISMS = ("none", "soft", "hard", "")
 MODELS = ("steady", "quasi-steady")
+KERNELS = ("auto", "fused", "numpy")
 # Designs per block: the kernel runs about 600 element-wise numpy operations per block, so blocks
 # must be large enough that the per-call overhead (microseconds) is small beside the arithmetic,
 # and small enough (a few MB of temporaries) to stay in the processor's cache; 16384 is the
@@ -115,7 +123,7 @@ def section_matrices(*, semichord, mass_per_span, pitch_inertia, elastic_axis, c
 
 def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness,
                 density, lift_slope=2.0 * math.pi, speed_min=0.0, speed_max=250.0, model="quasi-steady",
-                apparent_mass=False, coalescence_tolerance=0.1, mechanism=True) -> BatchResult:
+                apparent_mass=False, coalescence_tolerance=0.1, mechanism=True, kernel="auto") -> BatchResult:
     """Exact flutter / divergence boundary of every design, vectorised.
 
     Parameters
@@ -136,6 +144,10 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
         epsilon_c of :class:`~wingflutter.flutter.classify.Classifier`.
     mechanism : bool
         Classify hard / soft (False leaves the mechanism at ``none``, for benchmarks of the boundary).
+    kernel : {"auto", "fused", "numpy"}
+        ``"fused"``: the compiled loop of :mod:`wingflutter.campaign.batch_fused` (needs numba, the
+        ``fast`` extra); ``"numpy"``: array operations; ``"auto"``: fused where numba is installed.
+        Both give the same results (see that module).
 
     Returns
     -------
@@ -147,6 +159,16 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel must be one of {KERNELS}, got {kernel!r}")
+    solve_block = _solve_block
+    if kernel != "numpy":
+        from wingflutter.campaign import batch_fused
+
+        if batch_fused.AVAILABLE:
+            solve_block = _solve_block_fused
+        elif kernel == "fused":
+            raise ValueError('kernel "fused" needs numba: pip install "wingflutter[fast]"')
     inputs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (
         semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness, density,
         lift_slope, speed_min, speed_max, coalescence_tolerance)))
@@ -154,8 +176,8 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
     out = {name: np.empty(n, dtype=dt) for name, dt in RESULT_DTYPES.items()}
     # Blocks of BLOCK designs: see its comment.
     for start in range(0, n, BLOCK):
-        block = _solve_block(*(x[start:start + BLOCK] for x in inputs), model=model, apparent_mass=apparent_mass,
-                             mechanism=mechanism)
+        block = solve_block(*(x[start:start + BLOCK] for x in inputs), model=model, apparent_mass=apparent_mass,
+                            mechanism=mechanism)
         for name, value in block.items():
             out[name][start:start + BLOCK] = value
     return BatchResult(**out)
@@ -192,15 +214,46 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
             # Without damping the frequencies coalesce exactly at a flutter crossing.
             mech[crossed] = 2
             has_flutter = has_flutter & ~crossed
-        flutter = np.flatnonzero(has_flutter)
-        for start in range(0, flutter.size, MECHANISM_BLOCK):
-            idx = flutter[start:start + MECHANISM_BLOCK]
-            # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
-            rel = closest_relative_separation(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]))
-            mech[idx] = np.where(rel <= tol[idx], 2, 1)
+        idx = np.flatnonzero(has_flutter)
+        # The rule of wingflutter.flutter.classify: the closest approach up to U_F.
+        hard = coalesces(q.take(idx), lo[idx], np.maximum(speed[idx], lo[idx]), tol[idx])
+        mech[idx] = np.where(hard, 2, 1)
     speed, divergence, hi = speed * unit, _divergence(q) * unit, hi * unit
     return {"flutter_speed": speed, "flutter_frequency": omega * form.frequency_unit, "divergence_speed": divergence,
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
+
+
+def prepare_kernel() -> None:
+    """Load the compiled kernel now, if numba is installed (the embedded engine calls this before it forks its
+    workers, which then start with it: numba's first call in a process costs about a second)."""
+    from wingflutter.campaign import batch_fused
+
+    if batch_fused.AVAILABLE:
+        solve_batch(**PROBE, kernel="fused")
+
+
+# One valid design (the Hodges & Pierce section): the kernel's first call.
+PROBE = dict(semichord=1.0, mass_per_span=77.0, pitch_inertia=18.5, elastic_axis=-0.2, cg_offset=0.1,
+             plunge_stiffness=3.1e4, pitch_stiffness=4.6e4, density=1.225)
+
+
+def _solve_block_fused(*inputs, model, apparent_mass, mechanism) -> dict:
+    """:func:`_solve_block` by the compiled loop of :mod:`wingflutter.campaign.batch_fused`."""
+    from wingflutter.campaign.batch_fused import NEEDS_EIGENVALUES, solve_inputs
+
+    out = solve_inputs(np.array(inputs), model=model, apparent_mass=apparent_mass, mechanism=mechanism)
+    omega = out[:, 1]
+    eigen = np.flatnonzero(out[:, 6].astype(np.int64) & NEEDS_EIGENVALUES)
+    if eigen.size:
+        # The growing mode at speed_min, by numpy's eigenvalues as in _solve_block.
+        b, m, i_a, a, x_a, kh, ka, rho, cla, lo = (x[eigen] for x in inputs[:10])
+        form = normalised(*section_matrices(semichord=b, mass_per_span=m, pitch_inertia=i_a, elastic_axis=a,
+                                            cg_offset=x_a, plunge_stiffness=kh, pitch_stiffness=ka, density=rho,
+                                            lift_slope=cla, model=model, apparent_mass=apparent_mass))
+        omega[eigen] = growing_mode_frequency(*form.matrices(), lo / form.speed_unit) * form.frequency_unit
+    return {"flutter_speed": out[:, 0], "flutter_frequency": omega, "divergence_speed": out[:, 2],
+            "mechanism": out[:, 3].astype(np.int8), "status": out[:, 4].astype(np.int8),
+            "unstable_from_zero": out[:, 5] != 0.0}
 
 
 def _divergence(q: Quartic):
@@ -318,3 +371,146 @@ def closest_relative_separation(c: Quartic, lo, hi) -> np.ndarray:
     best = np.fmin(best, _refined_minimum(c, np.maximum(lo, near - step), np.minimum(hi, near + step)))
     best = np.where(np.isfinite(crossing), 0.0, best)
     return 2.0 * np.sqrt(best)
+
+
+def coalesces(c: Quartic, lo, hi, tol) -> np.ndarray:
+    """True where :func:`closest_relative_separation` on [lo, hi] is at most ``tol`` (hard flutter).
+
+    Decided without the search where it can be: designs :func:`separated_throughout` [lo, hi]
+    are soft, and those whose separation at ``hi`` (the flutter speed) is already within ``tol``
+    are hard (the search's minimum is at most its value at ``hi``, one of its points); only the
+    others are searched.
+    """
+    out = np.zeros(np.shape(lo), dtype=bool)
+    g_tol = (0.5 * tol) ** 2
+    undecided = np.flatnonzero(~separated_throughout(c, lo, hi, g_tol))
+    if undecided.size:
+        at_end = separation_ratio(c.take(undecided), hi[undecided, None])[:, 0] <= g_tol[undecided]
+        out[undecided] = at_end
+        rest = undecided[~at_end]
+        # The search in blocks of MECHANISM_BLOCK designs: its grids are (designs, COARSE_POINTS).
+        for start in range(0, rest.size, MECHANISM_BLOCK):
+            idx = rest[start:start + MECHANISM_BLOCK]
+            out[idx] = closest_relative_separation(c.take(idx), lo[idx], hi[idx]) <= tol[idx]
+    return out
+
+
+def separated_throughout(c: Quartic, lo, hi, g_tol) -> np.ndarray:
+    """True where the separation ratio g exceeds ``g_tol`` at every speed of [lo, hi] [m/s], proven in closed form.
+
+    Write the shifted quartic's roots (:func:`separation_ratio`) as :math:`\\pm\\tau \\pm i\\omega_j`
+    (the shift makes the two decay rates opposite), :math:`a = \\omega_1^2`, :math:`b = \\omega_2^2`,
+    :math:`t = \\tau^2 \\ge 0`. Matching coefficients gives :math:`P = a + b - 2t`,
+    :math:`Q^2 = 4t(a - b)^2` and :math:`R = (t + a)(t + b)`: t is the one root :math:`t \\ge 0` of
+    :math:`F(t) = 64t^3 + 32Pt^2 + 4(P^2 - 4R)t - Q^2` (Ferrari's resolvent, :math:`m = 4t`), with
+    F < 0 on [0, t). And :math:`g \\le G` is :math:`ab \\ge \\rho^2 (a + b)^2`, :math:`\\rho = (1 - G) /
+    (2(1 + G))`, i.e. :math:`h(t) = (3 + 4\\rho^2)t^2 + kPt - H \\le 0` with :math:`k = 1 + 4\\rho^2` and
+    :math:`H = R - \\rho^2P^2`. Where the roots are not two complex pairs, g is inf. Two
+    certificates, each over the whole interval (not a sampling), in :math:`W = U^2`, where P is
+    linear, H quadratic, :math:`Q^2` cubic:
+
+    1. *Apart undamped*: where P > 0 and H < 0, h > 0 for every :math:`t \\ge 0`. Both signs hold
+       on the interval when they hold at its ends and, for H, at its vertex.
+    2. *Apart with the damping*: where P > 0 and :math:`H \\ge 0`, h > 0 beyond its root
+       :math:`t_+ \\le \\tau = H / (kP)` (as :math:`\\sqrt{x^2 + y} \\le x + y / (2x)`), and
+       :math:`t > \\tau` where :math:`F(\\tau) < 0`, that is where the sextic
+       :math:`\\Gamma = (kP)^3 F(\\tau) = 64H^3 + 32kP^2H^2 + 4k^2P^2(P^2 - 4R)H - k^3P^3Q^2` is negative.
+       The interval is cut at the roots of H; on each piece where :math:`H \\ge 0`, P > 0 at its
+       ends and every Bernstein coefficient of :math:`\\Gamma` on it negative prove it.
+    """
+    poly = _ResolventPolynomials(c, g_tol)
+    w_lo, w_hi = lo * lo, hi * hi
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        apart = poly.apart_undamped(w_lo, w_hi)
+        rest = np.flatnonzero(~apart)
+        if rest.size:
+            apart[rest] = _ResolventPolynomials(c.take(rest), g_tol[rest]).apart_damped(w_lo[rest], w_hi[rest])
+    return apart
+
+
+class _ResolventPolynomials:
+    """P, R, H and :math:`Q^2` of :func:`separated_throughout` as polynomials in W (ascending coefficients)."""
+
+    def __init__(self, c: Quartic, g_tol) -> None:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            inverse = 1.0 / c.a4
+            al, b0, b2 = c.a3 * inverse, c.b0 * inverse, c.b2 * inverse
+            g1, g3, d0, d2, d4 = c.c1 * inverse, c.c3 * inverse, c.d0 * inverse, c.d2 * inverse, c.d4 * inverse
+            al2 = al * al
+            p1 = b2 - 0.375 * al2
+            r1 = d2 - 0.25 * al * g1 + 0.0625 * al2 * b0
+            r2 = d4 - 0.25 * al * g3 + 0.0625 * al2 * b2 - 0.01171875 * al2 * al2
+            self.rho2 = (0.5 * (1.0 - g_tol) / (1.0 + g_tol)) ** 2
+            self.p, self.r = (b0, p1), (d0, r1, r2)
+            self.h = (d0 - self.rho2 * b0 * b0, r1 - 2.0 * self.rho2 * b0 * p1, r2 - self.rho2 * p1 * p1)
+            k0, k1 = g1 - 0.5 * al * b0, g3 - 0.5 * al * b2 + 0.125 * al2 * al
+            self.q2 = (0.0 * k0, k0 * k0, 2.0 * k0 * k1, k1 * k1)
+
+    def apart_undamped(self, w_lo, w_hi) -> np.ndarray:
+        """Certificate 1 of :func:`separated_throughout` on [w_lo, w_hi]."""
+        h0, h1, h2 = self.h
+        top = np.maximum(_value(self.h, w_lo), _value(self.h, w_hi))
+        vertex = -0.5 * h1 / h2
+        inside = (h2 < 0.0) & (vertex > w_lo) & (vertex < w_hi)
+        top = np.where(inside, np.maximum(top, _value(self.h, vertex)), top)
+        return (top < 0.0) & (_value(self.p, w_lo) > 0.0) & (_value(self.p, w_hi) > 0.0)
+
+    def apart_damped(self, w_lo, w_hi) -> np.ndarray:
+        """Certificate 2 of :func:`separated_throughout` on [w_lo, w_hi]."""
+        k = 1.0 + 4.0 * self.rho2
+        p2, h2 = _times(self.p, self.p), _times(self.h, self.h)
+        e = _plus(p2, [-4.0 * x for x in self.r])
+        gamma = _plus(_plus([64.0 * x for x in _times(h2, self.h)], [32.0 * k * x for x in _times(p2, h2)]),
+                      _plus([4.0 * k * k * x for x in _times(_times(p2, e), self.h)],
+                            [-(k * k * k) * x for x in _times(_times(p2, self.p), self.q2)]))
+        (r1, r2), _ = quadratic_roots(*self.h)
+        cuts = np.sort(np.stack([w_lo, np.clip(np.where(np.isnan(r1), w_hi, r1), w_lo, w_hi),
+                                 np.clip(np.where(np.isnan(r2), w_hi, r2), w_lo, w_hi), w_hi]), axis=0)
+        apart = np.ones(np.shape(w_lo), dtype=bool)
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            needed = _value(self.h, 0.5 * (a + b)) >= 0.0
+            proven = (_value(self.p, a) > 0.0) & (_value(self.p, b) > 0.0) & _bernstein_negative(gamma, a, b)
+            apart &= ~needed | proven
+        return apart
+
+
+def _value(coefficients, w):
+    """A polynomial (ascending coefficients) at w, by Horner's rule."""
+    out = coefficients[-1]
+    for x in coefficients[-2::-1]:
+        out = out * w + x
+    return out
+
+
+def _times(a, b) -> list:
+    """The product of two polynomials (ascending coefficients)."""
+    out = [None] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] = x * y if out[i + j] is None else out[i + j] + x * y
+    return out
+
+
+def _plus(a, b) -> list:
+    """The sum of two polynomials of equal degree."""
+    return [x + y for x, y in zip(a, b)]
+
+
+def _bernstein_negative(coefficients, a, b) -> np.ndarray:
+    """True where every Bernstein coefficient of the polynomial on [a, b] is negative (so is the polynomial there)."""
+    c = list(coefficients)
+    n = len(c) - 1
+    # Taylor shift to a (synthetic division), then W = a + (b - a) s.
+    for i in range(n):
+        for j in range(n - 1, i - 1, -1):
+            c[j] = c[j] + a * c[j + 1]
+    width, scale = b - a, 1.0
+    for j in range(n + 1):
+        c[j], scale = c[j] * scale, scale * width
+    negative = np.ones(np.shape(a), dtype=bool)
+    for k in range(n + 1):
+        value = c[0]
+        for j in range(1, k + 1):
+            value = value + (math.comb(k, j) / math.comb(n, j)) * c[j]
+        negative &= value < 0.0
+    return negative
