@@ -47,7 +47,7 @@ from wingflutter.core.frequency_domain import FrequencyDomainSystem
 from wingflutter.core.state_space import first_order_matrix
 from wingflutter.core.sweep import Sweep
 from wingflutter.numerics.boundary import bracketed_root
-from wingflutter.numerics.pk_continuation import MAX_ITERATIONS, continue_pk, newton
+from wingflutter.numerics.pk_continuation import MAX_ITERATIONS, continue_pk, newton, start_roots
 from wingflutter.numerics.pk_equation import K_STEP, K_ZERO, PKEquation
 
 # U = 0 is replaced by this fraction of the top speed (the limit U -> 0+).
@@ -324,8 +324,7 @@ def rest_roots(fd: FrequencyDomainSystem, top_speed: float, tolerance: float = P
     continue from rest (the k method)."""
     lam0, shapes0, _ = still_air_modes(fd)
     first = ZERO_SPEED * max(float(top_speed), 1.0)
-    p, _, _, dp, conv, _ = newton(PKEquation(fd), first, lam0.copy(), shapes0.copy(), shapes0.copy(), tolerance,
-                                  4 * max_iterations)
+    p, _, _, dp, conv = start_roots(PKEquation(fd), first, lam0, shapes0, tolerance, max_iterations)
     return np.where(conv, p, np.nan), np.where(conv, dp, np.nan)
 
 

@@ -172,12 +172,22 @@ def continue_pk(eq: PKEquation, speeds: np.ndarray, start: np.ndarray, vectors: 
     return _dense(eq, speeds, first_speed, steps, failures, tolerance, max_iterations)
 
 
+def start_roots(eq: PKEquation, first_speed: float, start: np.ndarray, vectors: np.ndarray, tolerance: float,
+                max_iterations: int):
+    """The roots p [1/s] at ``first_speed`` (U -> 0+) from the in-vacuo roots ``start`` (m,) and
+    shapes ``vectors`` (m, n), with their null vectors, slopes dp/dU [1/m] and convergence flags:
+    where every continuation starts, and what decides the growth at rest."""
+    p, left, right, dp, conv, _ = newton(eq, first_speed, start.copy(), vectors.copy(), vectors.copy(), tolerance,
+                                         4 * max_iterations)
+    return p, left, right, dp, conv
+
+
 def _continuation(eq, speeds, start, vectors, first_speed, tolerance, max_iterations):
     m = start.size
     end = float(speeds[-1])
     span = max(end - first_speed, abs(end), np.finfo(float).tiny)
     h_min, h_max = STEP_FLOOR * span, STEP_CEILING * span
-    p, left, right, dp, conv, _ = newton(eq, first_speed, start.copy(), vectors.copy(), vectors.copy(), tolerance, 4 * max_iterations)
+    p, left, right, dp, conv = start_roots(eq, first_speed, start, vectors, tolerance, max_iterations)
     state = np.where(conv, OSCILLATORY, LOST)
     failures = ["" if c else f"no p-k root near the in-vacuo root at U = {first_speed:.6g} m/s" for c in conv]
     steps = [_Step(first_speed, p, dp, left, right, state, np.full((m, 2), np.nan))]

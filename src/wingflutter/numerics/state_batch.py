@@ -102,7 +102,8 @@ BALANCE_GAIN = 0.95
 
 @dataclass(frozen=True)
 class StateBoundary:
-    """The exact boundary of each of D systems.
+    """The flutter and divergence boundary of each of D systems (of this module's sections and of
+    :mod:`~wingflutter.numerics.wing_batch`'s strip wings).
 
     Attributes
     ----------
@@ -174,7 +175,7 @@ def state_boundaries(a0, a1, a2, *, n_dof: int, speed_min, speed_max,
     start_values = rest_values.astype(complex)
     later = np.flatnonzero(lo > 0.0)
     if later.size:
-        start_values[later] = np.linalg.eigvals(_matrix(a0[later], a1[later], a2[later], lo[later]))
+        start_values[later] = np.linalg.eigvals(polynomial_matrix(a0[later], a1[later], a2[later], lo[later]))
     bad = undecided != DECIDED
     speed, frequency, divergence = (np.where(bad, np.nan, x) for x in (speed, frequency, divergence))
     return StateBoundary(flutter_speed=speed, flutter_frequency=frequency, divergence_speed=divergence,
@@ -376,9 +377,9 @@ def _first_flutter(a0, a1, a2, candidates, window, lo, hi, undecided, tolerances
     return speed, frequency, undecided
 
 
-def _matrix(a0, a1, a2, u):
-    """A(u) (K, n, n) for speeds u (K,) [m/s]."""
-    u = u[:, None, None]
+def polynomial_matrix(a0, a1, a2, u):
+    """A(u) = A0 + u A1 + u^2 A2 (K, n, n) for speeds u (K,) [m/s]."""
+    u = np.asarray(u, dtype=float)[:, None, None]
     return a0 + u * a1 + (u * u) * a2
 
 
@@ -393,7 +394,7 @@ def _refined(a0, a1, a2, u, window, tolerances: Tolerances):
     branch changes growth within the window (:func:`_changes_growth`).
     """
     count = u.size
-    matrices = _matrix(a0, a1, a2, u)
+    matrices = polynomial_matrix(a0, a1, a2, u)
     values, right = (x.astype(complex) for x in np.linalg.eig(matrices))
     norms = np.linalg.norm(matrices, axis=(-2, -1))
     target, pair = _zero_sum_pair(values, tolerances)
@@ -408,7 +409,7 @@ def _refined(a0, a1, a2, u, window, tolerances: Tolerances):
         if not idx.size:
             break
         if step:
-            matrices = _matrix(a0[idx], a1[idx], a2[idx], at[idx])
+            matrices = polynomial_matrix(a0[idx], a1[idx], a2[idx], at[idx])
             values[idx], right[idx] = np.linalg.eig(matrices)
             norms[idx] = np.linalg.norm(matrices, axis=(-2, -1))
         lam, vec = values[idx], right[idx]
@@ -479,11 +480,17 @@ def _zero_sum_pair(values, tolerances: Tolerances):
 
 
 def _direction(values, j, slope, u, tolerances: Tolerances):
-    """+1 / -1 / 0 of :func:`~wingflutter.numerics.boundary._direction` for a damped system, per row.
+    """+1 / -1 / 0 of :func:`~wingflutter.numerics.boundary._direction` for a damped system, per row
+    (:func:`crossing_sign`, 0 where another root is already unstable)."""
+    blocked, sign = crossing_sign(values, j, slope, u, tolerances)
+    return np.where(blocked, 0, sign).astype(np.int8)
 
-    0 where another oscillatory root (not the branch j, nor its conjugate) is already unstable,
-    or where the branch only touches (|d sigma/dU| U within ``probe_growth`` |lambda|_max of 0).
-    """
+
+def crossing_sign(values, j, slope, u, tolerances: Tolerances):
+    """Per row of the roots ``values`` (K, n) at the crossing speeds u (K,) [m/s] of branch j (K,)
+    with d sigma / dU ``slope`` (K,) [1/m]: whether another oscillatory root (not the branch, nor
+    its conjugate) is already unstable, and the branch's sign of crossing (+1 / -1; 0 where it only
+    touches, |d sigma/dU| U within ``probe_growth`` |lambda|_max of 0)."""
     rows = np.arange(values.shape[0])
     scale = eigenvalue_scale(values)
     real = np.abs(values.imag) <= tolerances.real_root * scale
@@ -491,7 +498,7 @@ def _direction(values, j, slope, u, tolerances: Tolerances):
     others[rows, j] = False
     blocked = np.any(others & (values.real > tolerances.unstable * scale), axis=-1)
     touching = np.abs(slope) * u <= tolerances.probe_growth * scale[:, 0]
-    return np.where(blocked | touching, 0, np.where(slope > 0.0, 1, -1)).astype(np.int8)
+    return blocked, np.where(touching, 0, np.where(slope > 0.0, 1, -1))
 
 
 def _changes_growth(a0, a1, a2, u, target, window, tolerances: Tolerances):
@@ -510,7 +517,7 @@ def _changes_growth(a0, a1, a2, u, target, window, tolerances: Tolerances):
 
 def _growing(a0, a1, a2, u, target, tolerances: Tolerances):
     """Whether the root of A(u) nearest ``target`` grows beyond ``probe_growth`` |lambda|_max (K,)."""
-    values = np.linalg.eigvals(_matrix(a0, a1, a2, u))
+    values = np.linalg.eigvals(polynomial_matrix(a0, a1, a2, u))
     root = values[np.arange(u.size), np.argmin(np.abs(values - target[:, None]), axis=-1)]
     return root.real > tolerances.probe_growth * eigenvalue_scale(values)[:, 0]
 

@@ -80,6 +80,7 @@ import numpy as np
 
 from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
 from wingflutter.numerics.continuation import decide, eigenvalue_slopes, root_gaps
+from wingflutter.numerics.state_batch import StateBoundary, crossing_sign, polynomial_matrix
 
 #: Reasons a design is left undecided (index 0: decided).
 UNDECIDED = ("", "the Newton iteration on a crossing of the scan does not converge",
@@ -134,38 +135,8 @@ CONSISTENT = DEFAULT_TOLERANCES.unstable
 BLOCK = 512
 
 
-@dataclass(frozen=True)
-class StripBoundary:
-    """The exact boundary of each of D wings.
-
-    Attributes
-    ----------
-    flutter_speed : ndarray (D,)
-        The lowest Hopf point U [m/s] in [speed_min, speed_max] at which the wing loses
-        stability (NaN: none, or undecided).
-    flutter_frequency : ndarray (D,)
-        omega [rad/s] of the neutral pair there (NaN: none).
-    divergence_speed : ndarray (D,)
-        The lowest U > 0 [m/s] with det A(U) = 0, at any speed (NaN: none).
-    rest_values, rest_slopes : ndarray (D, N) complex
-        Eigenvalues of A(0) [1/s] and their derivatives d lambda / dU [1/m].
-    start_values : ndarray (D, N) complex
-        Eigenvalues of A(speed_min) [1/s] (those of A(0) where speed_min = 0).
-    undecided : ndarray (D,) int8
-        Index into :data:`UNDECIDED` (0: decided).
-    """
-
-    flutter_speed: np.ndarray
-    flutter_frequency: np.ndarray
-    divergence_speed: np.ndarray
-    rest_values: np.ndarray
-    rest_slopes: np.ndarray
-    start_values: np.ndarray
-    undecided: np.ndarray
-
-
 def strip_boundaries(terms, a0, a1, a2, *, speed_min, speed_max, growing_at_rest,
-                     tolerances: Tolerances = DEFAULT_TOLERANCES) -> StripBoundary:
+                     tolerances: Tolerances = DEFAULT_TOLERANCES) -> StateBoundary:
     """The exact flutter and divergence boundary of D strip-theory wings (module docstring).
 
     Parameters
@@ -186,7 +157,7 @@ def strip_boundaries(terms, a0, a1, a2, *, speed_min, speed_max, growing_at_rest
 
     Returns
     -------
-    StripBoundary
+    StateBoundary
     """
     a0, a1, a2 = (np.asarray(a, dtype=float) for a in (a0, a1, a2))
     count = a0.shape[0]
@@ -196,19 +167,19 @@ def strip_boundaries(terms, a0, a1, a2, *, speed_min, speed_max, growing_at_rest
         rows = slice(start, min(start + BLOCK, count))
         parts.append(_block(_Whitened.of(terms, rows), a0[rows], a1[rows], a2[rows], lo[rows], hi[rows], growing_at_rest,
                             tolerances))
-    fields = StripBoundary.__dataclass_fields__
-    return StripBoundary(**{name: np.concatenate([getattr(p, name) for p in parts]) for name in fields})
+    fields = StateBoundary.__dataclass_fields__
+    return StateBoundary(**{name: np.concatenate([getattr(p, name) for p in parts]) for name in fields})
 
 
-def _block(whitened, a0, a1, a2, lo, hi, growing_at_rest, tolerances: Tolerances) -> StripBoundary:
+def _block(whitened, a0, a1, a2, lo, hi, growing_at_rest, tolerances: Tolerances) -> StateBoundary:
     count = a0.shape[0]
     rest_values, right = np.linalg.eig(a0)
     rest_slopes = _slopes(right, a1)
     start_values = rest_values.astype(complex)
     later = np.flatnonzero(lo > 0.0)
     if later.size:
-        start_values[later] = np.linalg.eigvals(_matrix(a0[later], a1[later], a2[later], lo[later]))
-    top = _growing(np.linalg.eigvals(_matrix(a0, a1, a2, hi)), tolerances)
+        start_values[later] = np.linalg.eigvals(polynomial_matrix(a0[later], a1[later], a2[later], lo[later]))
+    top = _growing(np.linalg.eigvals(polynomial_matrix(a0, a1, a2, hi)), tolerances)
     bottom = np.where(lo > 0.0, _growing(start_values, tolerances),
                       np.count_nonzero(growing_at_rest(rest_values, rest_slopes, tolerances), axis=-1))
     divergence = _divergence_speeds(whitened, tolerances)
@@ -229,7 +200,7 @@ def _block(whitened, a0, a1, a2, lo, hi, growing_at_rest, tolerances: Tolerances
     speed[bad], frequency[bad] = np.nan, np.nan
     lowest = np.min(np.where(np.isnan(divergence), np.inf, divergence), axis=-1)
     lowest[np.isinf(lowest)] = np.nan
-    return StripBoundary(flutter_speed=speed, flutter_frequency=frequency, divergence_speed=lowest,
+    return StateBoundary(flutter_speed=speed, flutter_frequency=frequency, divergence_speed=lowest,
                          rest_values=rest_values, rest_slopes=rest_slopes, start_values=start_values, undecided=undecided)
 
 
@@ -307,12 +278,6 @@ def _slopes(vectors, rate) -> np.ndarray:
     for i in range(vectors.shape[0]):
         out[i] = eigenvalue_slopes(vectors[i:i + 1], rate[i:i + 1])[0]
     return out
-
-
-def _matrix(a0, a1, a2, u):
-    """A(u) (K, N, N) for speeds u (K,) [m/s]."""
-    u = np.asarray(u, dtype=float)[:, None, None]
-    return a0 + u * a1 + (u * u) * a2
 
 
 def _growing(values, tolerances: Tolerances) -> np.ndarray:
@@ -556,19 +521,14 @@ def _directions(a0, a1, a2, u, omega, tolerances: Tolerances):
     if not k:
         empty = np.zeros(0, dtype=np.int8)
         return empty, empty.astype(int), np.zeros(0, dtype=bool)
-    values, right = np.linalg.eig(_matrix(a0, a1, a2, u))
+    values, right = np.linalg.eig(polynomial_matrix(a0, a1, a2, u))
     values = values.astype(complex)
     rows = np.arange(k)
     j = np.argmin(np.abs(values - 1j * omega[:, None]), axis=-1)
     scale = eigenvalue_scale(values)
     confirmed = np.abs(values[rows, j] - 1j * omega) <= CONSISTENT * scale[:, 0]
     slope = np.real(_slopes(right.astype(complex), a1 + 2.0 * u[:, None, None] * a2)[rows, j])
-    real = np.abs(values.imag) <= tolerances.real_root * scale
-    others = ~real & (np.abs(values - np.conj(values[rows, j])[:, None]) > tolerances.real_root * scale)
-    others[rows, j] = False
-    blocked = np.any(others & (values.real > tolerances.unstable * scale), axis=-1)
-    touching = np.abs(slope) * u <= tolerances.probe_growth * scale[:, 0]
-    sign = np.where(touching, 0, np.sign(slope)).astype(int)
+    blocked, sign = crossing_sign(values, j, slope, u, tolerances)
     direction = np.where(blocked, 0, sign).astype(np.int8)
     return direction, sign, confirmed
 
@@ -604,7 +564,7 @@ def _divergence_count(a0, a1, a2, speeds, lo, hi, tolerances: Tolerances) -> np.
     if not row.size:
         return net
     u = speeds[row, col]
-    values, right = np.linalg.eig(_matrix(a0[row], a1[row], a2[row], u))
+    values, right = np.linalg.eig(polynomial_matrix(a0[row], a1[row], a2[row], u))
     values = values.astype(complex)
     j = np.argmin(np.abs(values), axis=-1)
     rows = np.arange(row.size)
@@ -614,4 +574,4 @@ def _divergence_count(a0, a1, a2, speeds, lo, hi, tolerances: Tolerances) -> np.
     return net
 
 
-__all__ = ["StripBoundary", "UNDECIDED", "strip_boundaries"]
+__all__ = ["UNDECIDED", "strip_boundaries"]
