@@ -34,9 +34,11 @@ designs that two closed-form proofs leave open (:func:`coalesces`): frequencies 
 than the tolerance over the whole range (:func:`separated_throughout`: soft), or already within
 it at U_F (hard).
 
-**Kernels.** With numba installed (the ``fast`` extra) each block runs as one compiled loop over
-designs (:mod:`wingflutter.campaign.batch_fused`), the same operations in the same order as the
-array operations here, which remain the path without numba (``solve_batch(kernel=...)``).
+**Kernels.** With numba installed (the ``fast`` extra) each block can run as one compiled loop
+over designs (:mod:`wingflutter.campaign.batch_fused`), the same operations in the same order as
+the array operations here, which remain the path without numba (``solve_batch(kernel=...)``). By
+default the compiled loop runs where it pays for numba's start in the process: sweeps of
+:data:`FUSED_MIN_DESIGNS` designs or more.
 
 Every array broadcasts over one leading axis of designs; the only Python loops run over blocks
 of :data:`BLOCK` designs (sized against numpy's per-call overhead and the cache), never over designs.
@@ -45,6 +47,7 @@ of :data:`BLOCK` designs (sized against numpy's per-call overhead and the cache)
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,6 +61,10 @@ from wingflutter.structure.section import section_mass_matrix, section_stiffness
 MECHANISMS = ("none", "soft", "hard", "")
 MODELS = ("steady", "quasi-steady")
 KERNELS = ("auto", "fused", "numpy")
+# numba's start in a process (its import and the load of the cached kernel, about a second) pays
+# for itself from about this many designs: the compiled kernel saves ~0.3 us per design on one
+# core (4.5 against 1.8 million designs/s with the classification, benchmarks/bench_sweep_10m.py).
+FUSED_MIN_DESIGNS = 2_000_000
 # Designs per block: the kernel runs about 600 element-wise numpy operations per block, so blocks
 # must be large enough that the per-call overhead (microseconds) is small beside the arithmetic,
 # and small enough (a few MB of temporaries) to stay in the processor's cache; 16384 is the
@@ -146,8 +153,9 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
         Classify hard / soft (False leaves the mechanism at ``none``, for benchmarks of the boundary).
     kernel : {"auto", "fused", "numpy"}
         ``"fused"``: the compiled loop of :mod:`wingflutter.campaign.batch_fused` (needs numba, the
-        ``fast`` extra); ``"numpy"``: array operations; ``"auto"``: fused where numba is installed.
-        Both give the same results (see that module).
+        ``fast`` extra); ``"numpy"``: array operations; ``"auto"``: fused where numba is installed
+        and either the kernel is already loaded in this process (:func:`prepare_kernel`) or there
+        are at least :data:`FUSED_MIN_DESIGNS` designs. Both give the same results (see that module).
 
     Returns
     -------
@@ -161,18 +169,11 @@ def solve_batch(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_off
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     if kernel not in KERNELS:
         raise ValueError(f"kernel must be one of {KERNELS}, got {kernel!r}")
-    solve_block = _solve_block
-    if kernel != "numpy":
-        from wingflutter.campaign import batch_fused
-
-        if batch_fused.AVAILABLE:
-            solve_block = _solve_block_fused
-        elif kernel == "fused":
-            raise ValueError('kernel "fused" needs numba: pip install "wingflutter[fast]"')
     inputs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (
         semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness, pitch_stiffness, density,
         lift_slope, speed_min, speed_max, coalescence_tolerance)))
     n = inputs[0].shape[0]
+    solve_block = _solve_block_fused if _fused(kernel, n) else _solve_block
     out = {name: np.empty(n, dtype=dt) for name, dt in RESULT_DTYPES.items()}
     # Blocks of BLOCK designs: see its comment.
     for start in range(0, n, BLOCK):
@@ -223,9 +224,25 @@ def _solve_block(b, m, i_a, a, x_a, kh, ka, rho, cla, lo, hi, tol, *, model, app
             "mechanism": mech, "status": status_codes(speed, divergence, hi, from_zero), "unstable_from_zero": from_zero}
 
 
+def _fused(kernel: str, designs: int) -> bool:
+    """Whether :func:`solve_batch` runs the compiled kernel (its ``kernel`` parameter)."""
+    if kernel == "numpy":
+        return False
+    if kernel == "auto" and designs < FUSED_MIN_DESIGNS:
+        # Not worth numba's start: only where the kernel is loaded already (numba is not even imported).
+        fused = sys.modules.get("wingflutter.campaign.batch_fused")
+        return fused is not None and fused.loaded()
+    from wingflutter.campaign import batch_fused
+
+    if kernel == "fused" and not batch_fused.AVAILABLE:
+        raise ValueError('kernel "fused" needs numba: pip install "wingflutter[fast]"')
+    return batch_fused.AVAILABLE
+
+
 def prepare_kernel() -> None:
-    """Load the compiled kernel now, if numba is installed (the embedded engine calls this before it forks its
-    workers, which then start with it: numba's first call in a process costs about a second)."""
+    """Load the compiled kernel in this process now, if numba is installed: ``"auto"`` then runs it on any
+    number of designs (the runner calls this for sweeps of :data:`FUSED_MIN_DESIGNS` designs or more, before the
+    embedded engine forks its workers, which so start with it)."""
     from wingflutter.campaign import batch_fused
 
     if batch_fused.AVAILABLE:

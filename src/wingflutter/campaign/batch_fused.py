@@ -531,6 +531,14 @@ def _solve(inputs, rates, apparent_mass, steady, mechanism, out):
         _design(inputs, rates, apparent_mass, steady, mechanism, out, i)
 
 
+_state = {"loaded": False}
+
+
+def loaded() -> bool:
+    """True once the compiled kernel has run in this process (numba started, the machine code loaded)."""
+    return _state["loaded"]
+
+
 def solve_inputs(inputs: np.ndarray, *, model: str, apparent_mass: bool, mechanism: bool = True) -> np.ndarray:
     """Per-design results (n, 7) of ``inputs`` (12, n): the rows of ``batch._solve_block``'s arguments
     (b, m, I_alpha, a, x_alpha, k_h, k_alpha, rho, C_L_alpha, speed_min, speed_max, tolerance).
@@ -541,4 +549,5 @@ def solve_inputs(inputs: np.ndarray, *, model: str, apparent_mass: bool, mechani
     quasi = model == "quasi-steady"
     out = np.empty((inputs.shape[1], 7))
     _solve(inputs, quasi, quasi and apparent_mass, model == "steady", mechanism, out)
+    _state["loaded"] = True
     return out

@@ -166,10 +166,7 @@ def run_chunks(definition, chunk_ids, chunk_size: int, store, finished, workers:
     import pyarrow.parquet  # noqa: F401
 
     import wingflutter.campaign.runner  # noqa: F401
-    from wingflutter.campaign.batch import prepare_kernel
 
-    if definition.vectorised:
-        prepare_kernel()
     pending = iter(chunk_ids)
     breaks: collections.Counter = collections.Counter()
     while True:

@@ -46,7 +46,7 @@ import numpy as np
 
 from wingflutter.core.validate import InputError, positive_int
 from wingflutter.campaign import status as statuses
-from wingflutter.campaign.batch import MECHANISMS, solve_batch
+from wingflutter.campaign.batch import FUSED_MIN_DESIGNS, MECHANISMS, prepare_kernel, solve_batch
 # analyse_one and design_status are this module's API too (benchmarks, tests).
 from wingflutter.campaign.per_design import (CLEARANCE_COLUMNS, RESULT_COLUMNS, TEXT_COLUMNS,  # noqa: F401
                                              analyse_designs, analyse_one, design_status)
@@ -380,6 +380,9 @@ def _compute(definition, todo, chunk_size, store, manifest, *, client, workers, 
 
     if not todo:
         return
+    if definition.vectorised and definition.size >= FUSED_MIN_DESIGNS:
+        # Here, before the embedded engine forks its workers: they start with the kernel loaded.
+        prepare_kernel()
     if client is not None:
         from wingflutter.campaign.distributed import run_chunks
 
