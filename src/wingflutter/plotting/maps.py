@@ -26,11 +26,12 @@ per axis (equal in log10 on a log axis) over their range. A cell that holds seve
 the **smallest** value of the quantity among them (the lowest flutter speed, the smallest
 clearance margin: the conservative reading); a cell where no design has one takes the status
 most of its designs share (a tie goes to the status named first in the legend); a cell without
-any design is left blank; a marker is drawn at a cell's design of smallest value, if that design has it. The colour levels
-span the values of all the designs shown, aggregated or not. Drawing ten million designs so costs
-little more than drawing a million. One panel per value of a planform key when
-one is swept (any column named ``*.planform``), in the order of the sweep. Other swept keys are
-held at their middle value, which the title says.
+any design is left blank; a marker is drawn at a cell's design of smallest value, if that design
+has it. The colour levels span the values of all the designs shown, aggregated or not. Drawing
+ten million designs so costs little more than drawing a million.
+
+One panel per value of a planform key when one is swept (any column named ``*.planform``), in the
+order of the sweep. Other swept keys are held at their middle value, which the title says.
 
 Names, units and axis scales come from the caller (``labels``, ``scales``): this module knows
 nothing of the case keys.
@@ -285,6 +286,8 @@ def cell_values(ix, iy, shape, values, status, names) -> tuple[np.ndarray, np.nd
         The design (row of the inputs) of smallest value in each cell (the first in input order
         on a tie), -1 where there is none.
     """
+    import pandas as pd
+
     cell = iy * shape[1] + ix
     size = shape[0] * shape[1]
     grid = np.full(size, np.nan)
@@ -292,9 +295,8 @@ def cell_values(ix, iy, shape, values, status, names) -> tuple[np.ndarray, np.nd
     valued = np.isfinite(values)
     lowest = np.full(size, -1)
     first = np.flatnonzero(valued & (values == grid[cell]))[::-1]
+    # Repeated cells: the last assignment stands, so the designs go in reverse order.
     lowest[cell[first]] = first
-    import pandas as pd
-
     # Index into names per design, -1 for a status not drawn: looked up once per distinct status.
     found, distinct = pd.factorize(np.asarray(status, dtype=object), use_na_sentinel=False)
     lookup = {name: i for i, name in enumerate(names)}
