@@ -101,9 +101,10 @@ LOW_SPEED = 2.0**-6
 # (three decades), at most EXTENSIONS times.
 EXTENSION = 1e3
 EXTENSIONS = 2
-# A branch is checked on a step where its speed U = u / sqrt(Re Z) comes within this factor of
-# the envelope at either end (U changes by about one lattice step along a step).
-NEAR_ENVELOPE = 2.0
+# A branch is paired unambiguously, and checked for crossings, on a step where its speed
+# U = u / sqrt(Re Z) comes within this factor of the envelope at either end: U changes by about
+# one lattice step (47 %) along a step, and the crossings of the roots beyond cannot lie inside.
+NEAR_ENVELOPE = 1.5
 # A step whose cubic Hermite model of Im Z has an extremum inside it within DIP of zero (relative
 # to the larger end value), or past zero, is split at that extremum, at most DIP_SPLITS times
 # along a branch: each split halves the error of the cubic model about 16-fold.
@@ -428,9 +429,12 @@ def _resolve(whitened, designs, seg: _Segments, lo, hi):
 
     Returns the segments of the next pass and the brackets found in this one.
     """
-    start = (seg.p0, seg.z0, seg.s0, root_gaps(seg.z0))
-    end = (seg.p1, seg.z1, seg.s1, root_gaps(seg.z1))
-    perm, accepted, worst = decide(start, end)
+    # Only the roots near the envelope need an unambiguous pairing: the others (a gap without
+    # end) pass, so that the fast-moving roots far above speed_max cost no halving.
+    bounds = lo[seg.owner, None] / NEAR_ENVELOPE, NEAR_ENVELOPE * hi[seg.owner, None]
+    gap0 = np.where(_within(seg.p0, seg.z0, *bounds), root_gaps(seg.z0), np.inf)
+    gap1 = np.where(_within(seg.p1, seg.z1, *bounds), root_gaps(seg.z1), np.inf)
+    perm, accepted, worst = decide((seg.p0, seg.z0, seg.s0, gap0), (seg.p1, seg.z1, seg.s1, gap1))
     halve = ~accepted & (worst < HALVING_GAIN * seg.parent) & (seg.p1 - seg.p0 > 2.0 * MIN_STEP)
     nxt = [_split(whitened, designs, seg.take(halve), 0.5 * (seg.p0[halve] + seg.p1[halve]), worst[halve], bump=0)]
     done = seg.take(~halve)
@@ -459,6 +463,13 @@ def _resolve(whitened, designs, seg: _Segments, lo, hi):
         at = done.p0[rows] + h[rows, 0] * t_row[np.arange(rows.size), pick]
         nxt.append(_split(whitened, designs, done.take(rows), at, np.full(rows.size, np.inf), bump=1))
     return _Segments.concatenate(nxt), found
+
+
+def _within(p, z, low, high) -> np.ndarray:
+    """Whether each root z (K, n) at ln u = p (K,) has its speed U = u / sqrt(Re Z) in [low, high] (K, 1)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        speed = np.exp(p)[:, None] / np.sqrt(np.where(z.real > 0.0, z.real, np.nan))
+        return (speed >= low) & (speed <= high)
 
 
 def _split(whitened, designs, seg: _Segments, at, worst, *, bump: int) -> _Segments:

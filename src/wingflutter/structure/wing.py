@@ -674,7 +674,9 @@ def node_projection(weights, shapes, section) -> np.ndarray:
     numpy.ndarray
         Shape ``(..., n_q, n, n)``; its sum over the nodes is :func:`project_section_matrix`.
     """
-    return np.einsum("...q,qai,...qab,qbk->...qik", weights, shapes, section, shapes)
+    shapes = np.asarray(shapes)
+    # Products of 2 x n blocks by matmul: an einsum of the four operands costs some twenty times more.
+    return (np.swapaxes(shapes, -1, -2) @ np.asarray(section) @ shapes) * np.asarray(weights)[..., None, None]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
