@@ -29,8 +29,9 @@ about n_states n_dof, 102 for a Jones wing of 3 + 3 modes, per design.)
 :math:`(K, M + M_{nc})`; U from ``speed_min``, or :data:`LOW_SPEED` times ``speed_max``, up to
 ``speed_max``). Consecutive points are paired by the continuation rule of the p-method's sweep
 (:func:`~wingflutter.numerics.continuation.decide`: predictions by the derivatives, accepted
-within a quarter gap), a rejected step halved while that converges. On every paired step each
-branch whose speed lies near the envelope is checked: a change of sign of Im Z is a crossing; a
+within a quarter gap), a step whose roots near the envelope (speed within :data:`NEAR_ENVELOPE`
+of it) are not all paired so halved while that converges. On every paired step each branch
+whose speed lies near the envelope is checked: a change of sign of Im Z is a crossing; a
 cubic Hermite model of Im Z (values and derivatives at both ends) whose extremum inside the step
 comes within :data:`DIP` of zero (or past it) splits the step there, so that a branch that
 touches or crosses twice within one step (a narrow hump) is resolved, up to :data:`DIP_SPLITS`
@@ -53,18 +54,18 @@ two, and each divergence point (a real root through zero) by one. The roots grow
 must be what the crossings and the divergence points in between add up to; a design whose count
 disagrees (a crossing outside the lattice) is scanned again with the lattice widened by
 :data:`EXTENSION` at both ends, :data:`EXTENSIONS` times, and is left undecided if it still
-disagrees. What no count can see is a pair of crossings that the lattice, the tracking and the
-Hermite models all miss: a flutter region far narrower than a lattice step with no sign of it
-in the derivatives.
+disagrees. What no count can see is a pair of crossings that the scan misses together: a
+flutter region far narrower than a lattice step with no sign of it in the derivatives, or one
+of a frequency outside the lattice (below a quarter of the lowest still-air frequency, above four
+times the highest) or wholly below the lowest scanned speed.
 
 **Divergence.** det A(U) = 0 is :math:`\det(K + U^2\sum_g C(0)K_g) = 0`: the real negative
 eigenvalues :math:`\mu` of :math:`L^{-1}(\sum_g C(0)K_g)L^{-T}` give :math:`U = (-1/\mu)^{1/2}`,
 selected as the per-design route selects its roots (``real_speed``, ``root_speed``); the lowest
 is the divergence speed, at any speed.
 
-**What the caller decides.** As for :mod:`wingflutter.numerics.state_batch`'s systems, the
-eigenvalues of A(0) with their derivatives (the p-method's instability from U -> 0+) and those of
-A(speed_min) are returned for the caller's rules.
+**What the caller decides.** The eigenvalues of A(0) with their derivatives (the p-method's
+instability from U -> 0+) and those of A(speed_min) are returned for the caller's rules.
 
 **Undecided designs** get a reason code (:data:`UNDECIDED`) and NaN results: a bracket whose
 Newton iteration does not converge, a crossing that the state matrices do not confirm, or a
@@ -79,7 +80,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
-from wingflutter.numerics.continuation import decide, eigenvalue_slopes, root_gaps
+from wingflutter.numerics.continuation import CONVERGENCE, ROUND_OFF_STEP, decide, eigenvalue_slopes, root_gaps
 
 #: Reasons a design is left undecided (index 0: decided).
 UNDECIDED = ("", "the Newton iteration on a crossing of the scan does not converge",
@@ -113,10 +114,9 @@ DIP_SPLITS = 6
 # An extremum within DIP_EDGE of an end of its step is that end's own value, already checked for
 # sign: a split there would only repeat it (the end of a split step is an extremum).
 DIP_EDGE = 1.0 / 16.0
-# A rejected pairing is halved while its worst cost falls below HALVING_GAIN of its parent step's
-# (continuation.CONVERGENCE) and the step is longer than MIN_STEP in ln u (round-off of a step).
-HALVING_GAIN = 0.5
-MIN_STEP = 2.0**-30
+# A rejected pairing is halved, as in the p-method's continuation, while its worst cost falls
+# below CONVERGENCE of its parent step's and the step is longer than ROUND_OFF_STEP in ln u (a
+# relative step of u that moves a root by about the round-off of a nearly defective pair).
 # Newton on Im Z stops at a step in ln u below STOP = 8 sqrt(eps): its error is then of order the
 # square, round-off (as flutter.pk and numerics.harmonic_batch); from a lattice step it takes 4-7
 # steps, and bisection about 30 to shrink a step to STOP, so NEWTON_LIMIT iterations mean no root.
@@ -435,7 +435,7 @@ def _resolve(whitened, designs, seg: _Segments, lo, hi):
     gap0 = np.where(_within(seg.p0, seg.z0, *bounds), root_gaps(seg.z0), np.inf)
     gap1 = np.where(_within(seg.p1, seg.z1, *bounds), root_gaps(seg.z1), np.inf)
     perm, accepted, worst = decide((seg.p0, seg.z0, seg.s0, gap0), (seg.p1, seg.z1, seg.s1, gap1))
-    halve = ~accepted & (worst < HALVING_GAIN * seg.parent) & (seg.p1 - seg.p0 > 2.0 * MIN_STEP)
+    halve = ~accepted & (worst < CONVERGENCE * seg.parent) & (seg.p1 - seg.p0 > 2.0 * ROUND_OFF_STEP)
     nxt = [_split(whitened, designs, seg.take(halve), 0.5 * (seg.p0[halve] + seg.p1[halve]), worst[halve], bump=0)]
     done = seg.take(~halve)
     perm = perm[~halve]

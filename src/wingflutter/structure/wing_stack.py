@@ -212,13 +212,6 @@ class WingStack:
         """None: a stack has no structural damping (module notes)."""
         return None
 
-    def take(self, index) -> "WingStack":
-        """The wings ``index`` (integer array or slice) as a stack of their own."""
-        nodes = {name: getattr(self, name)[index] for name in _NODE_FIELDS}
-        return WingStack(semi_span=self.semi_span[index], eta=self.eta, eta_weights=self.eta_weights,
-                         reference_semichord=self.reference_semichord[index], aspect_ratio=self.aspect_ratio[index],
-                         bending_modes=self.bending_modes, torsion_modes=self.torsion_modes, **nodes)
-
     @classmethod
     def from_wings(cls, wings) -> "WingStack":
         """The stack of ``wings`` (:class:`~wingflutter.structure.wing_model.Wing`), sampled at their own nodes.
