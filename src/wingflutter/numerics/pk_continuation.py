@@ -6,12 +6,16 @@
    is accepted when every correction converges within ``max_iterations``, stays nearer its
    prediction than half the distance to any other mode's (so no mode is captured by another's
    root) and keeps omega > 0; otherwise h is halved. h grows by half after easy steps.
-2. **Aperiodic roots.** When a mode's correction still fails at the step floor, its oscillatory
-   root no longer exists: the fixed point k = omega b / U has reached k = 0 or met another fixed
-   point and vanished (a fold). As in NASTRAN's PK method the mode then continues as the real
-   roots of the p-k equation at k -> 0+ (:meth:`~wingflutter.numerics.pk_equation.PKEquation.quasi_static_roots`),
-   the two nearest its last root; at a static divergence one of them crosses zero. A mode is
-   unconverged only where it has neither an oscillatory root nor a real one.
+2. **Folds and aperiodic roots.** When a mode's correction still fails at the step floor, its
+   oscillatory root no longer continues in U: the fixed point k = omega b / U has met another
+   fixed point and vanished (a fold), or reached k = 0. The root curve is then followed by
+   pseudo-arclength continuation through the fold (:mod:`wingflutter.numerics.pk_fold`); where it
+   comes back past that speed, on the upper branch of an S of fixed points, the mode continues
+   there. Where it does not (it runs to omega = 0), the mode's oscillatory root no longer exists
+   and, as in NASTRAN's PK method, the mode continues as the real roots of the p-k equation at
+   k -> 0+ (:meth:`~wingflutter.numerics.pk_equation.PKEquation.quasi_static_roots`), the two
+   nearest its last root; at a static divergence one of them crosses zero. A mode is unconverged
+   only where it has neither an oscillatory root nor a real one.
 3. **Dense output.** Every speed of the user's grid is then predicted by cubic Hermite
    interpolation of the accepted steps and corrected by Newton, all speeds and modes in one batch.
 
@@ -27,6 +31,7 @@ import math
 import numpy as np
 
 from wingflutter.numerics.pk_equation import PKEquation
+from wingflutter.numerics.pk_fold import past_fold
 
 OSCILLATORY, APERIODIC, LOST = 0, 1, 2
 # A corrected root must stay within this fraction of the distance from its prediction to the
@@ -206,6 +211,8 @@ def _continuation(eq, speeds, start, vectors, first_speed, tolerance, max_iterat
             h = 0.5 * (u1 - u)
             continue
         p1, left1, right1, dp1 = new
+        for j in np.flatnonzero(failed):
+            failed[j] = not _past_fold(eq, u1, last, j, (p1, left1, right1, dp1), failed, anchor, max_iterations)
         state1 = last.state.copy()
         state1[failed] = APERIODIC
         step = _Step(u1, p1, dp1, left1, right1, state1, last.slots.copy())
@@ -223,6 +230,24 @@ def _continuation(eq, speeds, start, vectors, first_speed, tolerance, max_iterat
         if bad == np.inf:
             nominal = h
     return steps, failures
+
+
+def _past_fold(eq, u1, last: _Step, j: int, new, failed, tolerance, max_iterations) -> bool:
+    """Mode j's root at ``u1`` past a fold of its fixed point (:func:`~wingflutter.numerics.pk_fold.past_fold`),
+    written into ``new`` (roots, null vectors, tangents) where it is found, converges and is not
+    the root at ``u1`` of another mode that has one (not ``failed``); False (the mode is then
+    aperiodic or lost) otherwise."""
+    found = past_fold(eq, last.speed, complex(last.p[j]), last.left[j], last.right[j], u1, tolerance, max_iterations)
+    if found is None:
+        return False
+    q, lq, rq, dq, conv, _ = newton(eq, u1, np.array([found[0]]), found[1][None], found[2][None], tolerance,
+                                    max_iterations)
+    others = np.flatnonzero((last.state == OSCILLATORY) & ~failed & (np.arange(last.p.size) != j))
+    if not conv[0] or _coincident(np.concatenate([q, new[0][others]]))[0]:
+        return False
+    for array, value in zip(new, (q[0], lq[0], rq[0], dq[0])):
+        array[j] = value
+    return True
 
 
 def _trial(eq, u1, last: _Step, tolerance, max_iterations):
