@@ -26,13 +26,19 @@ import numpy as np
 
 from wingflutter.numerics.pk_equation import PKEquation
 
-# Arclength steps of a search past one fold, each at most MAX_STEP (dimensionless, in units of the
-# root's modulus and the speed): 256 steps of the largest cover a curve 16 times the root's own
-# size, far longer than an S between two folds of one fixed point (the upper branch lies within a
-# few times the distance between the roots that meet); a curve still not back past the target
-# speed has no upper branch there, and the mode continues as before (aperiodic or lost).
-MAX_STEPS = 256
+# The length of curve searched past one fold (dimensionless, in units of the root's modulus and
+# of the speed): the branches of an S are fixed points of one mode at one speed, within its root's
+# own size of each other, so the curve between them is of that length. A curve not back past the
+# target speed by then has no upper branch there (it runs back in U towards k -> 0, as a mode
+# that turns aperiodic does), and the mode continues as before (aperiodic or lost).
+ARC_LENGTH = 1.0
+# Largest arclength step, and the most corrector attempts (accepted or halved) of one search:
+# ARC_LENGTH / MAX_STEP accepted steps at the largest, and as many halvings again.
 MAX_STEP = 1.0 / 16.0
+MAX_STEPS = 2 * int(ARC_LENGTH / MAX_STEP)
+# First arclength step, relative to MAX_STEP: 2^-10 of the root's size (and of the speed), below
+# the width of the S the search is for, and doubled after each step the corrector takes.
+FIRST_STEP = 2.0**-10
 # Smallest arclength step, relative to MAX_STEP: the step is halved after a corrector fails, and
 # below this the curve is not followable (a branch point of the curve itself).
 STEP_FLOOR = 2.0**-20
@@ -48,7 +54,7 @@ def past_fold(eq: PKEquation, speed: float, p: complex, left, right, target: flo
     ``target`` going forward. ``left`` and ``right`` (n,) are the root's null-vector estimates.
     Returns ``(p, left, right)`` at ``target``, p interpolated on the curve's last step (the start
     for Newton's method at that speed), or None where the curve reaches omega <= 0 (the root goes
-    to k -> 0), does not come back past ``target`` within :data:`MAX_STEPS` steps, or cannot be
+    to k -> 0), does not come back past ``target`` within :data:`ARC_LENGTH`, or cannot be
     followed.
     """
     unit = np.array([abs(p), abs(p), max(abs(speed), abs(target))])
@@ -57,9 +63,12 @@ def past_fold(eq: PKEquation, speed: float, p: complex, left, right, target: flo
     tangent = _tangent(ev, unit)
     if tangent[2] < 0.0:
         tangent = -tangent
-    step = MAX_STEP * STEP_FLOOR * 64.0
+    step = MAX_STEP * FIRST_STEP
     left, right = ev.left[0], ev.right[0]
+    travelled = 0.0
     for _ in range(MAX_STEPS):
+        if travelled >= ARC_LENGTH:
+            break
         corrected = _correct(eq, x + step * tangent, tangent, unit, left, right, tolerance, max_iterations)
         if corrected is None:
             step *= 0.5
@@ -77,6 +86,7 @@ def past_fold(eq: PKEquation, speed: float, p: complex, left, right, target: flo
             t = (target / unit[2] - x[2]) / (x_new[2] - x[2])
             guess = (x + t * (x_new - x)) * unit
             return complex(guess[0], guess[1]), left, right
+        travelled += float(np.linalg.norm(x_new - x))
         x, tangent = x_new, new_tangent
         step = min(2.0 * step, MAX_STEP)
     return None
@@ -116,10 +126,9 @@ def _correct(eq, predicted, tangent, unit, left, right, tolerance, max_iteration
             return None
         x = x + dx
         if length <= tolerance:
-            p, u = complex(x[0] * unit[0], x[1] * unit[1]), x[2] * unit[2]
-            if not (p.imag > 0.0 and u > 0.0):
-                return None
-            return x, eq.evaluate(np.array([u]), np.array([p]), left[None], right[None])
+            # The last evaluation, a step below the tolerance away, gives the tangent and null
+            # vectors to that accuracy: they only orient the next predictor.
+            return (x, ev) if x[1] > 0.0 and x[2] > 0.0 else None
         previous = length
     return None
 
