@@ -3,7 +3,7 @@
 :mod:`wingflutter.campaign.theodorsen_fused` transcribes :func:`wingflutter.numerics.pk_batch.track_roots`
 (and the C(k) of :func:`~wingflutter.aero.theodorsen_function.theodorsen` it evaluates) operation
 for operation, up to the order of a few divisions, so the two agree to round-off: the same labels,
-the same designs decided and lost, the same roots and separations within a few hundred ulp.
+the same designs lost, the same roots and separations within a few hundred ulp.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from wingflutter.campaign import theodorsen_batch
 from wingflutter.campaign.theodorsen_batch import section_arrays, solve_theodorsen_batch
 from wingflutter.flutter.pk import ZERO_SPEED
 from wingflutter.numerics import harmonic_batch
-from wingflutter.numerics.pk_batch import track_roots
+from wingflutter.numerics.pk_batch import step_floor, track_roots
 
 pytest.importorskip("numba")
 theodorsen_fused = pytest.importorskip("wingflutter.campaign.theodorsen_fused")
@@ -55,7 +55,7 @@ def test_fused_classification_equals_the_numpy_path():
     assert {1, 2} <= set(numpy_path.mechanism.tolist())
     np.testing.assert_array_equal(fused.flutter_speed, numpy_path.flutter_speed)
     np.testing.assert_array_equal(fused.mechanism, numpy_path.mechanism)
-    np.testing.assert_array_equal(fused.mechanism_decided, numpy_path.mechanism_decided)
+    np.testing.assert_array_equal(fused.mechanism_ambiguous, numpy_path.mechanism_ambiguous)
     np.testing.assert_allclose(fused.closest_separation, numpy_path.closest_separation, rtol=0.0, atol=ROUND_OFF)
 
 
@@ -69,8 +69,8 @@ def test_fused_tracking_equals_the_numpy_path_where_designs_are_lost():
     rest = np.full(arrays.size, ZERO_SPEED * 250.0)
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
-    expected = track_roots(arrays, start, slopes, grid)
-    got = theodorsen_fused.track_roots(arrays, start, slopes, grid)
+    expected = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
+    got = theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
     assert expected.lost.any() and not expected.lost.all()
     np.testing.assert_array_equal(got.lost, expected.lost)
     np.testing.assert_array_equal(np.isnan(got.roots), np.isnan(expected.roots))
@@ -120,8 +120,8 @@ def test_fused_tracking_equals_the_numpy_path_through_equal_grid_speeds():
     rest = np.array([ZERO_SPEED * 100.0])
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
     grid = np.array([[rest[0], 20.0, 20.0, 40.0]])
-    expected = track_roots(arrays, start, slopes, grid)
-    got = theodorsen_fused.track_roots(arrays, start, slopes, grid)
+    expected = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
+    got = theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
     assert np.isfinite(expected.roots).all() and np.isfinite(got.roots).all()
     np.testing.assert_allclose(got.roots, expected.roots, rtol=ROUND_OFF)
 
@@ -136,17 +136,17 @@ def test_fused_tracking_reads_the_tests_constants_at_each_call(monkeypatch):
     rest = np.array([ZERO_SPEED * 100.0])
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
     grid = np.array([[rest[0], 20.0, 40.0]])
-    assert not theodorsen_fused.track_roots(arrays, start, slopes, grid).lost.any()
+    assert not theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1])).lost.any()
     monkeypatch.setattr(pk_batch, "NEWTON_LIMIT", 0)
-    assert theodorsen_fused.track_roots(arrays, start, slopes, grid).lost.all()
-    assert track_roots(arrays, start, slopes, grid).lost.all()
+    assert theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1])).lost.all()
+    assert track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1])).lost.all()
 
 
 @pytest.mark.parametrize("before", [0, 3])
 def test_compiled_search_equals_the_numpy_search_where_designs_are_lost(before):
     """The whole search of the closest separation (coarse grid, fine grid, Hermite closest approach) compiled,
     against theodorsen_batch._search: grids up to 250 m/s, past most flutter speeds, lose branches on the way,
-    so the rules of closest_separation for lost designs decide or leave undecided the same designs."""
+    so the separations of lost designs, over the speeds where both roots were found, are compared too."""
     inputs = designs(60, seed=8)
     for name in ("speed_min", "speed_max"):
         inputs.pop(name)
@@ -154,8 +154,7 @@ def test_compiled_search_equals_the_numpy_search_where_designs_are_lost(before):
     onset = harmonic_batch.harmonic_flutter(arrays, 0.0, 250.0)
     rest = np.full(arrays.size, ZERO_SPEED * 250.0)
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
-    expected, expected_decided = theodorsen_batch._search(arrays, onset.still_air, rest, grid, before)
-    got, decided = theodorsen_fused.search(arrays, onset.still_air, rest, grid, before, theodorsen_batch._FINE_T)
-    assert expected_decided.any() and not expected_decided.all()
-    np.testing.assert_array_equal(decided, expected_decided)
+    floor = step_floor(np.full(arrays.size, 250.0))
+    expected = theodorsen_batch._search(arrays, onset.still_air, rest, grid, before, floor)
+    got = theodorsen_fused.search(arrays, onset.still_air, rest, grid, before, theodorsen_batch._FINE_T, floor)
     np.testing.assert_allclose(got, expected, rtol=0.0, atol=ROUND_OFF)

@@ -40,8 +40,8 @@ def test_theodorsen_chunk_classifies_without_the_per_design_analysis(monkeypatch
     assert [MECHANISMS[i] for i in chunk.mechanism] == reference
 
 
-def test_undecided_theodorsen_designs_fall_back_to_the_per_design_analysis(monkeypatch):
-    from wingflutter.numerics import pk_batch
+def test_ambiguous_theodorsen_designs_fall_back_to_the_per_design_analysis(monkeypatch):
+    from wingflutter.campaign import theodorsen_batch
 
     definition = sweep_from_dict({"section": dict(SECTION), "flow": dict(FLOW), "aero": {"model": "theodorsen"},
                                   "sweep": {"section.mass_ratio": [20.0, 50.0]}})
@@ -49,8 +49,9 @@ def test_undecided_theodorsen_designs_fall_back_to_the_per_design_analysis(monke
     calls = []
     original = section_batch.analyse_one
     monkeypatch.setattr(section_batch, "analyse_one", lambda tables: calls.append(1) or original(tables))
-    # A Newton iteration that never converges leaves every design to the per-design path.
-    monkeypatch.setattr(pk_batch, "NEWTON_LIMIT", 0)
+    # A batch asked not to classify marks every design that flutters mechanism_ambiguous.
+    solve = theodorsen_batch.solve_theodorsen_batch
+    monkeypatch.setattr(theodorsen_batch, "solve_theodorsen_batch", lambda **kw: solve(**kw, mechanism=False))
     arrays, _ = design_arrays(definition, 0, definition.size)
     chunk = section_batch.solve_chunk(definition, arrays, 0)
     assert [MECHANISMS[i] for i in chunk.mechanism] == reference

@@ -101,7 +101,7 @@ def assert_mechanism_equals_per_design(out, i, result, tolerance=0.1) -> bool:
     if result.flutter_speed is None:
         assert MECHANISMS[out.mechanism[i]] == "none" and np.isnan(out.closest_separation[i])
         return True
-    if not out.mechanism_decided[i]:
+    if out.mechanism_ambiguous[i]:
         return False
     separation, band = per_design_separation(result)
     margin = 2.0 * band + SEPARATION_FLOOR
@@ -154,7 +154,7 @@ def test_random_designs_mechanism_equals_per_design_pk(random_case):
     _, pk, _, out = random_case
     decided = [assert_mechanism_equals_per_design(out, i, r) for i, r in enumerate(pk) if r.model["converged"]]
     flutters = [i for i, r in enumerate(pk) if r.model["converged"] and r.flutter_speed is not None]
-    labels = {MECHANISMS[out.mechanism[i]] for i in flutters if out.mechanism_decided[i]}
+    labels = {MECHANISMS[out.mechanism[i]] for i in flutters if not out.mechanism_ambiguous[i]}
     assert labels == {"hard", "soft"}
     assert decided.count(False) <= 0.05 * len(flutters)
 
@@ -323,7 +323,7 @@ def test_reduced_results_do_not_depend_on_units():
                       "then of order the square, 2^-20 = 1e-6 |p|")
 def test_batched_roots_equal_the_per_design_continuation():
     from wingflutter.flutter.pk import ZERO_SPEED
-    from wingflutter.numerics.pk_batch import track_roots
+    from wingflutter.numerics.pk_batch import step_floor, track_roots
 
     section = TypicalSection.from_nondimensional(**HP, semichord=B, pitch_frequency=OMEGA_ALPHA, density=RHO)
     speeds = np.linspace(0.0, 100.0, 11)
@@ -336,6 +336,6 @@ def test_batched_roots_equal_the_per_design_continuation():
     onset = harmonic_batch.harmonic_flutter(arrays, 0.0, speeds[-1])
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, np.array([rest]))
     grid = np.maximum(speeds, rest)[None]
-    tracked = track_roots(arrays, start, slopes, grid)
+    tracked = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
     assert not tracked.lost.any()
     np.testing.assert_allclose(tracked.roots[0], reference, rtol=4e-6)

@@ -9,7 +9,7 @@ import numpy as np
 from wingflutter.campaign.theodorsen_batch import PROBE, section_arrays
 from wingflutter.flutter.pk import ZERO_SPEED
 from wingflutter.numerics import harmonic_batch
-from wingflutter.numerics.pk_batch import HERMITE_SAMPLES, Tracked, hermite_minimum, track_roots
+from wingflutter.numerics.pk_batch import HERMITE_SAMPLES, Tracked, hermite_minimum, step_floor, track_roots
 
 
 def tracked_frequencies(speeds, omega, slope) -> Tracked:
@@ -43,7 +43,7 @@ def test_a_step_between_equal_grid_speeds_is_followed_by_the_grid_step():
     onset = harmonic_batch.harmonic_flutter(arrays, 0.0, 100.0)
     rest = np.array([ZERO_SPEED * 100.0])
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
-    tracked = track_roots(arrays, start, slopes, np.array([[rest[0], 20.0, 20.0, 40.0]]))
+    tracked = track_roots(arrays, start, slopes, np.array([[rest[0], 20.0, 20.0, 40.0]]), step_floor(np.array([40.0])))
     assert np.isfinite(tracked.roots).all() and not tracked.lost.any()
     np.testing.assert_allclose(tracked.roots[0, 1], tracked.roots[0, 2], rtol=4e-6)
 

@@ -18,10 +18,10 @@ one per batch).
 The hard / soft mechanism comes from each batch's own ``mechanism`` field: the Theodorsen batch
 classifies on its batched p-k roots (:mod:`wingflutter.numerics.pk_batch`), the Jones and Peters
 batch on its batched eigenvalues (:mod:`wingflutter.numerics.state_mechanism`). Each leaves to
-the per-design analysis only the designs it could not decide safely (Theodorsen:
-``mechanism_decided`` false, about 2 % of the designs that flutter; Jones and Peters:
-``mechanism_ambiguous``, none of the 1,692 designs of ``examples/planform_sweep.toml`` with Peters
-aerodynamics that flutter). Those designs take the label of the per-design analysis
+the per-design analysis only the designs it marks ``mechanism_ambiguous``, those that flutter
+without two oscillatory roots at rest (none of the benchmark's 100,000 random Theodorsen
+sections, none of the 1,692 designs of ``examples/planform_sweep.toml`` with Peters aerodynamics
+that flutter). Those designs take the label of the per-design analysis
 (:func:`~wingflutter.campaign.per_design.analyse_one`, the classifier of
 :mod:`wingflutter.flutter.classify` on the method's tracked sweep, the one ``wingflutter solve``
 prints), at the per-design cost for those designs only.
@@ -96,16 +96,14 @@ def solve_chunk(definition, arrays: dict, start: int) -> ChunkResult:
         from wingflutter.campaign.theodorsen_batch import solve_theodorsen_batch
 
         res = solve_theodorsen_batch(**arrays)
-        mechanism, per_design = res.mechanism, ~res.mechanism_decided & ~np.isnan(res.flutter_speed)
     else:
         from wingflutter.campaign.batch_state import solve_state_batch
         from wingflutter.io.case import aero_from_table
 
         aero, _, _ = aero_from_table(definition.base.get("aero", {}))
         res = solve_state_batch(aero, **{k: v for k, v in arrays.items() if k != "lift_slope"})
-        mechanism, per_design = res.mechanism, res.mechanism_ambiguous
     return ChunkResult(res.flutter_speed, res.flutter_frequency, res.divergence_speed,
-                       with_per_design(definition, start, mechanism, per_design), res.status)
+                       with_per_design(definition, start, res.mechanism, res.mechanism_ambiguous), res.status)
 
 
 def with_per_design(definition, start: int, mechanism: np.ndarray, per_design: np.ndarray) -> np.ndarray:

@@ -67,7 +67,7 @@ from wingflutter.flutter.detection import growing_at_rest
 from wingflutter.flutter.pk import ZERO_SPEED
 from wingflutter.numerics.harmonic_batch import SectionArrays, harmonic_flutter, mixed_determinant, rest_roots
 from wingflutter.numerics.hurwitz import quadratic_roots
-from wingflutter.numerics.pk_batch import closest_separation, hermite_minimum, track_roots
+from wingflutter.numerics.pk_batch import closest_separation, hermite_minimum, step_floor, track_roots
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
 KERNELS = ("auto", "fused", "numpy")
@@ -126,14 +126,16 @@ class TheodorsenBatchResult:
     unstable_from_zero : bool array
     mechanism : int8 array
         Index into :data:`wingflutter.campaign.batch.MECHANISMS` (``none``, ``soft``, ``hard``):
-        ``none`` where U_F is NaN, and where ``mechanism_decided`` is False.
+        ``none`` where U_F is NaN, and where ``mechanism_ambiguous``.
     closest_separation : float array
         The closest relative separation of the two branch frequencies on [speed_min, U_F] [-]
-        (module docstring); NaN where U_F is, and where ``mechanism_decided`` is False.
-    mechanism_decided : bool array
-        False where a design flutters but its p-k roots could not be tracked up to U_F in the
-        batch (:func:`~wingflutter.numerics.pk_batch.track_roots`): its mechanism is the
-        per-design analysis's to give.
+        (module docstring); NaN where U_F is, where ``mechanism_ambiguous``, and where the two
+        branches never both oscillate on that range (then ``soft``, as the per-design classifier says).
+    mechanism_ambiguous : bool array
+        A design with a flutter speed whose mechanism the batch leaves to the per-design classifier:
+        one without two oscillatory roots at rest (as in
+        :class:`~wingflutter.campaign.batch_state.StateBatchResult`), and every design that flutters
+        when the batch is asked not to classify (``mechanism=False``).
     """
 
     flutter_speed: np.ndarray
@@ -144,7 +146,7 @@ class TheodorsenBatchResult:
     unstable_from_zero: np.ndarray
     mechanism: np.ndarray
     closest_separation: np.ndarray
-    mechanism_decided: np.ndarray
+    mechanism_ambiguous: np.ndarray
 
 
 def section_arrays(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
@@ -260,15 +262,21 @@ def _solve_block(x: dict, classify: bool, track) -> dict:
     k[from_zero] = np.inf
     decided = onset.decided | from_zero
     divergence = _divergence(sections)
+    flutters = ~np.isnan(speed)
     if classify:
-        separation, tracked = _closest_separation(sections, onset.still_air, speed, lo, hi, track)
+        separation = _closest_separation(sections, onset.still_air, speed, lo, hi, track)
+        # As the Jones / Peters batch: only a design without two oscillatory roots at rest is left open.
+        oscillatory = np.all(np.isfinite(onset.still_air) & (onset.still_air.imag > 0.0), axis=1)
+        ambiguous = flutters & ~oscillatory
     else:
-        separation, tracked = np.full(speed.shape, np.nan), np.isnan(speed)
-    # The rule of wingflutter.flutter.classify: hard where the closest separation is within the tolerance.
-    mechanism = np.where(np.isnan(separation), 0, np.where(separation <= tol, 2, 1)).astype(np.int8)
+        separation, ambiguous = np.full(speed.shape, np.nan), flutters
+    # The rule of wingflutter.flutter.classify: hard where the closest separation is within the tolerance, soft
+    # otherwise (also where the two branches never both oscillate on the range: no separation).
+    mechanism = np.where(~flutters | ambiguous, 0, np.where(separation <= tol, 2, 1)).astype(np.int8)
+    separation = np.where(ambiguous, np.nan, separation)
     return {"flutter_speed": speed, "flutter_frequency": omega, "reduced_frequency": k, "divergence_speed": divergence,
             "status": status_codes(speed, divergence, hi, from_zero, decided), "unstable_from_zero": from_zero,
-            "mechanism": mechanism, "closest_separation": separation, "mechanism_decided": tracked}
+            "mechanism": mechanism, "closest_separation": separation, "mechanism_ambiguous": ambiguous}
 
 
 def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
@@ -286,11 +294,11 @@ def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
     """
     n = speed.size
     out = np.full(n, np.nan)
-    decided = np.ones(n, bool)
     rows = np.flatnonzero(~np.isnan(speed))
     if rows.size == 0:
-        return out, decided
+        return out
     rest = ZERO_SPEED * np.maximum(hi[rows], 1.0)
+    floor = step_floor(hi[rows])
     search = _search if track is track_roots else _compiled_search
     top = np.maximum(speed[rows], lo[rows])
     for group, before in ((lo[rows] == 0.0, 0), (lo[rows] > 0.0, APPROACH_POINTS)):
@@ -303,43 +311,41 @@ def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
         if before:
             grid = np.hstack([lo[i, None] * np.linspace(0.0, 1.0, before, endpoint=False), grid])
         grid = np.maximum(grid, rest[at, None])
-        out[i], decided[i] = search(part, p0[i], rest[at], grid, before)
-    return out, decided
+        out[i] = search(part, p0[i], rest[at], grid, before, floor[at])
+    return out
 
 
-def _search(part: SectionArrays, still_air, rest, grid, before: int):
-    """The closest separation from column ``before`` of ``grid`` (N, S) on and where it is decided, each (N,),
-    with numpy (:func:`_closest_separation`): the still-air roots ``still_air`` (N, 2) carried to the speeds
-    ``rest`` (N,) (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`) and tracked over the grid, then
-    over :data:`FINE_POINTS` speeds between the neighbours of its minimum, then to the closest approach of the
-    frequencies' Hermite interpolants about the fine minimum. Its compiled twin is
-    :func:`wingflutter.campaign.theodorsen_fused.search`."""
+def _search(part: SectionArrays, still_air, rest, grid, before: int, floor):
+    """The closest separation from column ``before`` of ``grid`` (N, S) on, (N,), with numpy
+    (:func:`_closest_separation`): the still-air roots ``still_air`` (N, 2) carried to the speeds ``rest``
+    (N,) (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`) and tracked over the grid with the
+    smallest steps ``floor`` (N,), then over :data:`FINE_POINTS` speeds between the neighbours of its minimum,
+    then to the closest approach of the frequencies' Hermite interpolants about the fine minimum. Its compiled
+    twin is :func:`wingflutter.campaign.theodorsen_fused.search`."""
     start, slopes = rest_roots(part, still_air, rest)
-    tracked = track_roots(part, start, slopes, grid)
-    coarse, ok, best = closest_separation(grid, tracked, before)
-    r = np.flatnonzero(ok)
+    tracked = track_roots(part, start, slopes, grid, floor)
+    coarse, best = closest_separation(grid, tracked, before)
+    r = np.flatnonzero(np.isfinite(coarse))
     a, b = np.maximum(best[r] - 1, before), np.minimum(best[r] + 1, grid.shape[1] - 1)
     fine = grid[r, a, None] + (grid[r, b] - grid[r, a])[:, None] * _FINE_T
     sub = part.take(r)
-    fine_tracked = track_roots(sub, tracked.roots[r, a], tracked.slopes[r, a], fine)
-    refined, fine_ok, fine_best = closest_separation(fine, fine_tracked, 0)
-    f = np.flatnonzero(fine_ok)
+    fine_tracked = track_roots(sub, tracked.roots[r, a], tracked.slopes[r, a], fine, floor[r])
+    refined, fine_best = closest_separation(fine, fine_tracked, 0)
+    f = np.flatnonzero(np.isfinite(refined))
     closest, a = hermite_minimum(fine, fine_tracked, f, fine_best[f], 0)
     last = np.stack([fine[f, a], closest], axis=1)
-    final, final_ok, _ = closest_separation(
-        last, track_roots(sub.take(f), fine_tracked.roots[f, a], fine_tracked.slopes[f, a], last), 0)
+    final, _ = closest_separation(
+        last, track_roots(sub.take(f), fine_tracked.roots[f, a], fine_tracked.slopes[f, a], last, floor[r[f]]), 0)
     refined[f] = np.fmin(refined[f], final)
-    fine_ok[f] &= final_ok
     coarse[r] = np.fmin(coarse[r], refined)
-    ok[r] &= fine_ok
-    return np.where(ok, coarse, np.nan), ok
+    return coarse
 
 
-def _compiled_search(part: SectionArrays, still_air, rest, grid, before: int):
+def _compiled_search(part: SectionArrays, still_air, rest, grid, before: int, floor):
     """:func:`_search` in the compiled loop over designs (:func:`wingflutter.campaign.theodorsen_fused.search`)."""
     from wingflutter.campaign import theodorsen_fused
 
-    return theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T)
+    return theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T, floor)
 
 
 # The fine search's speeds, as fractions of the span between the coarse minimum's neighbours.

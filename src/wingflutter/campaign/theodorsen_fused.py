@@ -10,7 +10,7 @@ through the last two roots and their tangents, corrected by Newton on det F of t
 fails, with the same tests (:data:`~wingflutter.numerics.pk_batch.NEWTON_LIMIT`,
 :data:`~wingflutter.numerics.pk_batch.STOP`, :data:`~wingflutter.numerics.pk_continuation.CONTRACTION`,
 :data:`~wingflutter.numerics.pk_continuation.CAPTURE`, :data:`~wingflutter.numerics.pk_batch.COINCIDENT`,
-:data:`~wingflutter.numerics.pk_batch.STEP_FLOOR`). Every function here is the scalar
+:func:`~wingflutter.numerics.pk_batch.step_floor`). Every function here is the scalar
 transcription of its numpy namesake (with the divisions common to the four matrix entries done
 once), so the two paths give the same roots up to round-off
 (``tests/campaign/test_theodorsen_fused.py`` checks the roots, separations and labels equal).
@@ -208,7 +208,7 @@ if AVAILABLE:
         return p, dp, False
 
     @_jit
-    def _track(fn, tests, sec, start, slopes, speeds, roots, tangents, lost, last_speed, last_roots):
+    def _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots):
         # pk_batch.track_roots of one design (module docstring of pk_batch).
         count = speeds.size
         roots[0, 0], roots[0, 1] = start[0], start[1]
@@ -218,12 +218,12 @@ if AVAILABLE:
         c0, c1, e0, e1 = 0.0j, 0.0j, 0.0j, 0.0j
         u = speeds[0]
         column = 1
-        floor = tests[5] * (speeds[count - 1] - speeds[0])
         step = speeds[min(1, count - 1)] - speeds[0]
+        bad = math.inf
         active = count > 1
         while active:
             target = speeds[column]
-            u1 = min(u + step, target)
+            u1 = min(u + step, target, bad)
             h = u1 - u
             pred0 = p0 + h * (dp0 + h * (c0 + h * e0))
             pred1 = p1 + h * (dp1 + h * (c1 + h * e1))
@@ -243,6 +243,8 @@ if AVAILABLE:
                 else:
                     c0, c1, e0, e1 = 0.0j, 0.0j, 0.0j, 0.0j
                 p0, p1, dp0, dp1, u = q0, q1, dq0, dq1, u1
+                if u1 >= bad:
+                    bad = math.inf
                 if u1 >= target:
                     roots[column, 0], roots[column, 1] = p0, p1
                     tangents[column, 0], tangents[column, 1] = dp0, dp1
@@ -251,7 +253,8 @@ if AVAILABLE:
                 if active:
                     step = min(2.0 * step if step > 0.0 else math.inf, speeds[column] - speeds[column - 1])
             else:
-                step *= 0.5
+                bad = min(bad, u1)
+                step = 0.5 * h
                 if step < floor:
                     lost[0], lost[1] = not ok0, not ok1
                     active = False
@@ -259,9 +262,9 @@ if AVAILABLE:
         last_roots[0], last_roots[1] = p0, p1
 
     @_jit
-    def _track_all(fn, tests, packed, start, slopes, speeds, roots, tangents, lost, last_speed, last_roots):
+    def _track_all(fn, tests, packed, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots):
         for i in range(packed.shape[0]):
-            _track(fn, tests, packed[i], start[i], slopes[i], speeds[i], roots[i], tangents[i], lost[i],
+            _track(fn, tests, packed[i], start[i], slopes[i], speeds[i], floor[i], roots[i], tangents[i], lost[i],
                    last_speed[i:i + 1], last_roots[i])
 
 
@@ -276,20 +279,19 @@ if AVAILABLE:
 
     @_jit
     def _separation(speeds, roots, lost, last_speed, last_roots, first):
-        # pk_batch.closest_separation of one design: (separation, decided, column of the grid minimum).
+        # pk_batch.closest_separation of one design: (separation, column of the grid minimum).
         count = speeds.size
         smallest = math.inf
         column = first
         crossing = False
         previous = math.nan
-        last = first
         last_difference = math.nan
         for j in range(first, count):
             w0, w1 = roots[j, 0].imag, roots[j, 1].imag
             if math.isfinite(w0) and math.isfinite(w1):
                 difference = w0 - w1
                 ratio = (difference / (w0 + w1)) ** 2
-                last, last_difference = j, difference
+                last_difference = difference
             else:
                 difference, ratio = math.nan, math.inf
             if j > first and difference * previous <= 0.0:
@@ -297,19 +299,15 @@ if AVAILABLE:
             previous = difference
             if ratio < smallest:
                 smallest, column = ratio, j
-        was_lost = lost[0] or lost[1]
+        ends = (lost[0] or lost[1]) and last_speed >= speeds[first]
         end0, end1 = last_roots[0].imag, last_roots[1].imag
         end_difference = end0 - end1
-        end_ratio = (end_difference / (end0 + end1)) ** 2 if was_lost else math.inf
-        crossing = crossing or (was_lost and last_difference * end_difference <= 0.0)
-        branch = 1 if (lost[1] and not lost[0]) else 0
-        falling = last_roots[branch].imag < roots[last, branch].imag
-        inside = (math.isfinite(roots[first, 0].imag) and math.isfinite(roots[first, 1].imag)
-                  and last_speed >= speeds[first])
-        decided = (not was_lost) or crossing or (inside and (lost[0] != lost[1]) and falling)
+        end_ratio = (end_difference / (end0 + end1)) ** 2 if ends else math.inf
+        crossing = crossing or (ends and last_difference * end_difference <= 0.0)
         best = _fmin(smallest, end_ratio if math.isfinite(end_ratio) else math.inf)
-        separation = 0.0 if crossing else 2.0 * math.sqrt(best)
-        return (separation if decided else math.nan), decided, column
+        if crossing:
+            return 0.0, column
+        return (2.0 * math.sqrt(best) if math.isfinite(best) else math.nan), column
 
     @_jit
     def _hermite(speeds, roots, slopes, column, first, samples, basis):
@@ -336,14 +334,14 @@ if AVAILABLE:
         return speed, start
 
     @_jit
-    def _follow(fn, tests, sec, start, slopes, speeds, roots, tangents, lost, last_speed, last_roots, first):
+    def _follow(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots, first):
         # track_roots then closest_separation of one design on its own scratch arrays (reset here).
         roots[:] = complex(math.nan, math.nan)
         tangents[:] = complex(math.nan, math.nan)
         lost[0], lost[1] = False, False
         last_speed[0] = speeds[0]
         last_roots[0], last_roots[1] = start[0], start[1]
-        _track(fn, tests, sec, start, slopes, speeds, roots, tangents, lost, last_speed, last_roots)
+        _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots)
         return _separation(speeds, roots, lost, last_speed[0], last_roots, first)
 
     @_jit
@@ -356,7 +354,7 @@ if AVAILABLE:
             start[j] = p0[j] + speed * slopes[j]
 
     @_jit
-    def _search_all(fn, tests, packed, still_air, rest, grid, first, fine_t, samples, basis, separation, decided):
+    def _search_all(fn, tests, packed, still_air, rest, grid, floor, first, fine_t, samples, basis, separation):
         # theodorsen_batch._search of every design: the coarse grid, the fine one about its minimum, and the
         # closest approach of the Hermite interpolants about the fine minimum.
         count, points = grid.shape[1], fine_t.size
@@ -376,23 +374,22 @@ if AVAILABLE:
         for i in range(packed.shape[0]):
             sec = packed[i]
             _rest(fn, sec, still_air[i], rest[i], start, slopes)
-            coarse, ok, best = _follow(fn, tests, sec, start, slopes, grid[i], roots, tangents, lost, last_speed,
-                                       last_roots, first)
-            if ok:
+            coarse, best = _follow(fn, tests, sec, start, slopes, grid[i], floor[i], roots, tangents, lost,
+                                   last_speed, last_roots, first)
+            if math.isfinite(coarse):
                 a, b = max(best - 1, first), min(best + 1, count - 1)
                 for j in range(points):
                     fine[j] = grid[i, a] + (grid[i, b] - grid[i, a]) * fine_t[j]
-                refined, ok, fine_best = _follow(fn, tests, sec, roots[a], tangents[a], fine, fine_roots,
-                                                 fine_tangents, lost, last_speed, last_roots, 0)
-                if ok:
+                refined, fine_best = _follow(fn, tests, sec, roots[a], tangents[a], fine, floor[i], fine_roots,
+                                             fine_tangents, lost, last_speed, last_roots, 0)
+                if math.isfinite(refined):
                     closest, a = _hermite(fine, fine_roots, fine_tangents, fine_best, 0, samples, basis)
                     end[0], end[1] = fine[a], closest
-                    final, ok, _ = _follow(fn, tests, sec, fine_roots[a], fine_tangents[a], end, end_roots,
-                                           end_tangents, lost, last_speed, last_roots, 0)
+                    final, _ = _follow(fn, tests, sec, fine_roots[a], fine_tangents[a], end, floor[i], end_roots,
+                                       end_tangents, lost, last_speed, last_roots, 0)
                     refined = _fmin(refined, final)
                 coarse = _fmin(coarse, refined)
-            separation[i] = coarse if ok else math.nan
-            decided[i] = ok
+            separation[i] = coarse
 
 
 def _pack(sections: SectionArrays) -> np.ndarray:
@@ -407,7 +404,7 @@ def _tests() -> np.ndarray:
     """The tests' constants, read from their modules at each call: an argument of the kernel, not compiled
     into it, because numba's cache of this module would not see a change of another module's constant."""
     return np.array([pk_batch.NEWTON_LIMIT, pk_batch.STOP, pk_continuation.CONTRACTION, pk_continuation.CAPTURE,
-                     pk_batch.COINCIDENT, pk_batch.STEP_FLOOR], float)
+                     pk_batch.COINCIDENT], float)
 
 
 _state = {"loaded": False}
@@ -418,7 +415,7 @@ def loaded() -> bool:
     return _state["loaded"]
 
 
-def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
+def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracked:
     """:func:`wingflutter.numerics.pk_batch.track_roots`, compiled (module docstring); needs :data:`AVAILABLE`."""
     speeds = np.ascontiguousarray(speeds, float)
     n, count = speeds.shape
@@ -428,28 +425,28 @@ def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
     last_speed = speeds[:, 0].copy()
     last_roots = np.array(start, complex, copy=True).reshape(n, 2)
     _track_all(ADDRESSES, _tests(), _pack(sections), np.ascontiguousarray(start, complex),
-               np.ascontiguousarray(slopes, complex), speeds,
+               np.ascontiguousarray(slopes, complex), speeds, np.ascontiguousarray(floor, float),
                roots, tangents, lost, last_speed, last_roots)
     _state["loaded"] = True
     return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=last_speed, last_roots=last_roots)
 
 
-def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t) -> tuple[np.ndarray, np.ndarray]:
+def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t, floor) -> np.ndarray:
     """The Theodorsen batch's search of the closest separation (``theodorsen_batch._search``), compiled: the
     still-air roots ``still_air`` (N, 2) carried to the speeds ``rest`` (N,)
-    (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`), tracked over ``grid`` (N, S) and their separation
-    taken from column ``first`` on, then over the speeds ``fine_t`` (fractions of the span between the grid
-    minimum's neighbours), then at the Hermite interpolants' closest approach; ``(separation (N,) [-], decided
-    (N,) bool)``. Needs :data:`AVAILABLE`."""
+    (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`), tracked over ``grid`` (N, S) with the smallest
+    steps ``floor`` (N,) and their separation taken from column ``first`` on, then over the speeds ``fine_t``
+    (fractions of the span between the grid minimum's neighbours), then at the Hermite interpolants' closest
+    approach: the separation (N,) [-]. Needs :data:`AVAILABLE`."""
     grid = np.ascontiguousarray(grid, float)
     n = grid.shape[0]
     separation = np.empty(n)
-    decided = np.empty(n, bool)
     _search_all(ADDRESSES, _tests(), _pack(sections), np.ascontiguousarray(still_air, complex),
-                np.ascontiguousarray(rest, float), grid, first, np.ascontiguousarray(fine_t, float),
-                pk_batch._HERMITE_T, np.ascontiguousarray(pk_batch._HERMITE_BASIS), separation, decided)
+                np.ascontiguousarray(rest, float), grid, np.ascontiguousarray(floor, float), first,
+                np.ascontiguousarray(fine_t, float), pk_batch._HERMITE_T, np.ascontiguousarray(pk_batch._HERMITE_BASIS),
+                separation)
     _state["loaded"] = True
-    return separation, decided
+    return separation
 
 
 __all__ = ["AVAILABLE", "loaded", "search", "track_roots"]

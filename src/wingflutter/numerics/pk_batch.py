@@ -19,10 +19,14 @@ stops contracting, leaves omega > 0, or lands farther from its prediction than
 :data:`~wingflutter.numerics.pk_continuation.CAPTURE` times the distance to the other branch's
 prediction (the p-k continuation's capture test: the two branches may have been swapped), or
 where the two corrected roots coincide. A failed step is halved, as the p-k continuation does,
-and doubles again after each success up to the grid's step; a design whose step falls below
-:data:`STEP_FLOOR` of its range is **lost** there: the p-k method would continue the branch that
-failed as an aperiodic root (or halve further). :func:`closest_separation` decides which losses
-leave the closest separation known.
+and doubles again after each success up to the grid's step, but never beyond the nearest speed
+where a step failed before that speed is reached (the p-k continuation's bisection); a design whose step falls below the
+p-k continuation's smallest step (:data:`~wingflutter.numerics.pk_continuation.STEP_FLOOR` of the
+envelope) is **lost** there, by the p-k continuation's own rule: the branch that failed has no
+oscillatory root beyond (it meets another fixed point of k and vanishes, or its frequency reaches
+zero), and the p-k method continues it as an aperiodic root. :func:`closest_separation` therefore
+takes the separation over the speeds where both branches were found, as the hard / soft rule
+(:mod:`wingflutter.flutter.classify`) takes it over the speeds where both oscillate.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter.numerics.harmonic_batch import SectionArrays, pk_determinant
-from wingflutter.numerics.pk_continuation import CAPTURE, CONTRACTION
+from wingflutter.numerics.pk_continuation import CAPTURE, CONTRACTION, STEP_FLOOR
 
 # Newton iterations per speed; from the tangent prediction of a step of an eighth of the range
 # the correction converges quadratically in 3 to 5, so reaching this limit means no convergence.
@@ -43,10 +47,6 @@ NEWTON_LIMIT = 12
 # a per-design grid whose resolution in it is ~1e-3, a thousand times coarser; a tighter stop
 # would only add an iteration to a quarter of the corrections.
 STOP = 2.0**-10
-# A failed step is halved until it is below this fraction of the speed range: the design is then
-# lost within 2^-10 of its range (0.25 m/s of 250 m/s) of where its correction first failed,
-# closer than the per-design grid's step, and the halvings cost ten corrections of the few designs lost.
-STEP_FLOOR = 2.0**-10
 # Two corrected roots this close (relative to |p|) are one root: the p-k continuation's
 # coincidence test (numerics.pk_continuation._coincident).
 COINCIDENT = 1e-6
@@ -69,7 +69,7 @@ class Tracked:
         False where it was tracked to its last speed.
     last_speed : ndarray (N,)
         The last speed [m/s] where both roots were found: the last grid speed, or, for a design
-        lost, the nearest to its loss that its halved steps reached.
+        lost, the nearest to its loss that its halved steps reached (within ``floor``).
     last_roots : ndarray (N, 2) complex
         The roots [1/s] there.
     """
@@ -81,7 +81,7 @@ class Tracked:
     last_roots: np.ndarray
 
 
-def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
+def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracked:
     """The p-k roots of both branches at every design's speeds (module docstring).
 
     Parameters
@@ -94,6 +94,10 @@ def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
         Their tangents dp/dU [1/m] there.
     speeds : ndarray (N, S)
         Increasing speeds U [m/s] per design.
+    floor : ndarray (N,)
+        The smallest step [m/s]: a design whose halved step falls below it is lost, the p-k
+        continuation's :data:`~wingflutter.numerics.pk_continuation.STEP_FLOOR` times its span
+        (:func:`step_floor`).
 
     Returns
     -------
@@ -110,13 +114,17 @@ def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
     cubic = np.zeros_like(p)
     u = speeds[:, 0].copy()
     column = np.ones(n, np.int64)
-    floor = STEP_FLOOR * (speeds[:, -1] - speeds[:, 0])
+    floor = np.asarray(floor, float)
     step = speeds[:, min(1, count - 1)] - speeds[:, 0]
+    # The nearest speed where a step failed: no step goes beyond it before it is reached, as in the p-k
+    # continuation, so that a root that ceases to exist (a fold) is located by bisection, and a longer
+    # step cannot jump over the fold to another root.
+    bad = np.full(n, np.inf)
     active = np.full(n, count > 1)
     while active.any():
         rows = np.flatnonzero(active)
         target = speeds[rows, column[rows]]
-        u1 = np.minimum(u[rows] + step[rows], target)
+        u1 = np.minimum(np.minimum(u[rows] + step[rows], target), bad[rows])
         h = (u1 - u[rows])[:, None]
         pred = p[rows] + h * (dp[rows] + h * (curvature[rows] + h * cubic[rows]))
         q, dq, ok = _correct(sections, rows, u1, pred)
@@ -135,6 +143,7 @@ def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
             curvature[g] = np.where(hg > 0.0, 3.0 * a_ + b_, 0.0)
             cubic[g] = np.where(hg > 0.0, (2.0 * a_ + b_) / hg, 0.0)
         p[g], dp[g], u[g] = q[good], dq[good], u1[good]
+        bad[g[u1[good] >= bad[g]]] = np.inf
         reached = g[u1[good] >= target[good]]
         roots[reached, column[reached]] = p[reached]
         tangents[reached, column[reached]] = dp[reached]
@@ -145,13 +154,21 @@ def track_roots(sections: SectionArrays, start, slopes, speeds) -> Tracked:
         g = g[active[g]]
         grid_step = speeds[g, column[g]] - speeds[g, column[g] - 1]
         step[g] = np.minimum(np.where(step[g] > 0.0, 2.0 * step[g], np.inf), grid_step)
-        # A failed step is halved down to STEP_FLOOR of the range, as the p-k continuation does.
+        # A failed step is halved down to the p-k continuation's smallest step, as that continuation does.
         f = rows[~good]
-        step[f] *= 0.5
+        bad[f] = np.minimum(bad[f], u1[~good])
+        step[f] = 0.5 * h[~good, 0]
         gone = step[f] < floor[f]
         lost[f[gone]] = ~ok[~good][gone]
         active[f[gone]] = False
     return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=u, last_roots=p)
+
+
+def step_floor(speed_max):
+    """The p-k continuation's smallest step [m/s] on envelopes up to ``speed_max`` [m/s] (array):
+    :data:`~wingflutter.numerics.pk_continuation.STEP_FLOOR` times the span that continuation
+    covers, from its first speed (U -> 0+) to the top speed (:func:`~wingflutter.numerics.pk_continuation.continue_pk`)."""
+    return STEP_FLOOR * np.maximum(np.abs(np.asarray(speed_max, float)), np.finfo(float).tiny)
 
 
 def _correct(sections: SectionArrays, rows, speed, pred):
@@ -238,8 +255,7 @@ _HERMITE_BASIS = np.stack([2 * _HERMITE_T**3 - 3 * _HERMITE_T**2 + 1, _HERMITE_T
 
 def closest_separation(speeds, tracked: Tracked, first: int):
     """The closest relative separation of the two branch frequencies from column ``first`` of the
-    speeds on, where it is decided, and the column of the grid minimum: ``(separation (N,) [-],
-    decided (N,) bool, column (N,) int)``.
+    speeds on, and the column of the grid minimum: ``(separation (N,) [-], column (N,) int)``.
 
     ``speeds`` are :func:`track_roots`'s, ``tracked`` its result. The separation is
     :math:`2\\sqrt{g}` at the grid minimum of :math:`g = ((\\omega_1 - \\omega_2)/(\\omega_1 + \\omega_2))^2`
@@ -249,12 +265,11 @@ def closest_separation(speeds, tracked: Tracked, first: int):
     :math:`\\omega_1 - \\omega_2` changes sign between two tracked speeds the frequencies cross and
     the separation is 0.
 
-    A design tracked to its last speed is decided, and so is one whose frequencies cross before it
-    is lost. Otherwise one lost inside the columns searched is decided only where a single branch
-    is lost, its frequency falling from the last tracked grid speed to the last speed reached: a
-    root heading for k -> 0, which the p-k method continues as an aperiodic root and the rule
-    leaves out; its minimum is over the speeds tracked, the last one reached included. Every other
-    loss leaves the design undecided (separation NaN).
+    The minimum is over the speeds where both roots were found, as the hard / soft rule takes it
+    over the speeds where both branches oscillate: a design lost (module docstring) has a branch
+    that the p-k method continues as an aperiodic root from there on, so its minimum is over the
+    grid speeds tracked and the last speed reached, where that is a searched speed. The separation
+    is NaN where no searched speed has both roots (the rule's ``soft``).
     """
     rows = np.arange(speeds.shape[0])
     omega = tracked.roots[:, first:].imag
@@ -263,20 +278,17 @@ def closest_separation(speeds, tracked: Tracked, first: int):
     with np.errstate(invalid="ignore"):
         ratio = np.where(finite, (difference / (omega[..., 0] + omega[..., 1])) ** 2, np.inf)
         crossing = np.any(difference[:, 1:] * difference[:, :-1] <= 0.0, axis=1)
-    was_lost = tracked.lost.any(axis=1)
+    # The last speed reached counts where the design was lost inside the searched speeds.
+    ends = tracked.lost.any(axis=1) & (tracked.last_speed >= speeds[:, first])
     last = np.where(finite.any(axis=1), finite.shape[1] - 1 - np.argmax(finite[:, ::-1], axis=1), 0)
     end = tracked.last_roots.imag
     with np.errstate(invalid="ignore"):
         end_difference = end[:, 0] - end[:, 1]
-        end_ratio = np.where(was_lost, (end_difference / (end[:, 0] + end[:, 1])) ** 2, np.inf)
-        crossing |= was_lost & (difference[rows, last] * end_difference <= 0.0)
-    branch = np.argmax(tracked.lost, axis=1)
-    falling = end[rows, branch] < omega[rows, last, branch]
-    inside = finite[:, 0] & (tracked.last_speed >= speeds[:, first])
-    decided = ~was_lost | crossing | (inside & (tracked.lost.sum(axis=1) == 1) & falling)
+        end_ratio = np.where(ends, (end_difference / (end[:, 0] + end[:, 1])) ** 2, np.inf)
+        crossing |= ends & (difference[rows, last] * end_difference <= 0.0)
     best = np.fmin(np.min(ratio, axis=1), np.where(np.isfinite(end_ratio), end_ratio, np.inf))
-    separation = np.where(crossing, 0.0, 2.0 * np.sqrt(best))
-    return np.where(decided, separation, np.nan), decided, first + np.argmin(ratio, axis=1)
+    separation = np.where(crossing, 0.0, np.where(np.isfinite(best), 2.0 * np.sqrt(best), np.nan))
+    return separation, first + np.argmin(ratio, axis=1)
 
 
-__all__ = ["closest_separation", "hermite_minimum", "track_roots"]
+__all__ = ["closest_separation", "hermite_minimum", "step_floor", "track_roots"]
