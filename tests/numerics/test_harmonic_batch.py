@@ -149,14 +149,79 @@ def test_random_designs_equal_per_design_pk(random_case):
 @validation(kind="property", source="the per-design p-k method's hard / soft rule (flutter.classify) on its own tracked "
             "sweep (1 m/s grid): the closest relative separation of the two branch frequencies up to U_F",
             tolerance="the separation within twice the per-design grid's resolution of it plus 1e-5; the label equal "
-                      "except within that margin of the tolerance; at most 5 % of the flutter designs left undecided")
+                      "except within that margin of the tolerance; no design left to the per-design classifier")
 def test_random_designs_mechanism_equals_per_design_pk(random_case):
     _, pk, _, out = random_case
     decided = [assert_mechanism_equals_per_design(out, i, r) for i, r in enumerate(pk) if r.model["converged"]]
     flutters = [i for i, r in enumerate(pk) if r.model["converged"] and r.flutter_speed is not None]
-    labels = {MECHANISMS[out.mechanism[i]] for i in flutters if not out.mechanism_ambiguous[i]}
+    labels = {MECHANISMS[out.mechanism[i]] for i in flutters}
     assert labels == {"hard", "soft"}
-    assert decided.count(False) <= 0.05 * len(flutters)
+    assert all(decided) and not out.mechanism_ambiguous.any()
+
+
+# Sections of benchmarks/bench_theodorsen_batch.py (designs 164, 197, 251 and 487 of its first 10,000, seed 2026)
+# whose heavily damped p-k root ceases to exist below U_F: at a fold of the p-k fixed point (design 487: the
+# root's curve in U turns back, an S, near 96.56 m/s), where the per-design continuation ends the mode and
+# continues it aperiodic. The batch once left their mechanism to the per-design classifier.
+FOLD_DESIGNS = (
+    dict(mass_per_span=57.47815000625009, pitch_inertia=5.936055472951641, elastic_axis=-0.289759916815994,
+         cg_offset=0.3052960532611298, plunge_stiffness=186571.03015608928, pitch_stiffness=14840.138682379102,
+         structural_damping=0.0030599069362574837),
+    dict(mass_per_span=32.78896245776, pitch_inertia=3.9493479076565845, elastic_axis=0.04616936036388719,
+         cg_offset=0.3276677778543736, plunge_stiffness=25244.03276202006, pitch_stiffness=9873.369769141462,
+         structural_damping=0.02111698297568986),
+    dict(mass_per_span=31.283849305250325, pitch_inertia=3.2175255037068338, elastic_axis=0.01994514289003224,
+         cg_offset=0.29006377037166453, plunge_stiffness=40763.4288660144, pitch_stiffness=8043.813759267085,
+         structural_damping=0.0001496007377487396),
+    dict(mass_per_span=85.18094331374652, pitch_inertia=19.825375982383648, elastic_axis=-0.18132564661937017,
+         cg_offset=0.31068262372340305, plunge_stiffness=41088.716768587066, pitch_stiffness=49563.43995595912,
+         structural_damping=0.02161674059744739),
+)
+
+
+def continuation_separation(section, result) -> tuple[float, float]:
+    """(closest separation, band) of the per-design p-k roots up to U_F on the 1 m/s grid and at the p-k
+    continuation's own accepted steps (numerics.pk_continuation), which end within its smallest step of the
+    speed where a root ceases to exist; over the speeds where both branches oscillate, the band the largest
+    change of the separation to a neighbouring such speed."""
+    from wingflutter.flutter.pk import ZERO_SPEED, still_air_modes
+    from wingflutter.numerics import pk_continuation
+    from wingflutter.numerics.pk_equation import PKEquation
+
+    fd = Theodorsen().frequency_domain(section, RHO)
+    lam0, shapes0, _ = still_air_modes(fd)
+    method = PK()
+    steps, _ = pk_continuation._continuation(PKEquation(fd), result.sweep.speeds, lam0, shapes0,
+                                             ZERO_SPEED * SPEED_MAX, method.tolerance, method.max_iterations)
+    grid = result.sweep.speeds <= result.flutter_speed
+    speeds = np.concatenate([result.sweep.speeds[grid], [s.speed for s in steps if s.speed <= result.flutter_speed]])
+    both = [s.state == pk_continuation.OSCILLATORY for s in steps if s.speed <= result.flutter_speed]
+    f = np.concatenate([np.where(result.sweep.aperiodic_points[grid], np.nan, result.sweep.frequency[grid][:, :2]),
+                        [np.where(b, s.p.imag, np.nan) for s, b in zip(steps, both)]])
+    order = np.argsort(speeds, kind="stable")
+    f = f[order][np.isfinite(f[order]).all(axis=1)]
+    rel = np.abs(f[:, 0] - f[:, 1]) / (0.5 * (f[:, 0] + f[:, 1]))
+    k = int(np.argmin(rel))
+    return float(rel[k]), float(np.max(np.abs(rel[max(k - 1, 0):k + 2] - rel[k])))
+
+
+@validation(kind="edge case", source="the per-design p-k continuation (numerics.pk_continuation), which ends a root "
+            "at a fold of the p-k fixed point and continues it aperiodic: the hard / soft rule's separation on its "
+            "1 m/s grid and its own steps, which end within 2^-20 of the envelope of the fold",
+            tolerance="twice the change of that separation to a neighbouring speed plus 1e-5; the label equal to "
+                      "the per-design one outside that margin of the tolerance; decided in the batch")
+def test_designs_whose_root_ceases_to_exist_are_decided_in_the_batch():
+    secs = [TypicalSection(semichord=B, **d) for d in FOLD_DESIGNS]
+    out = batch(secs)
+    assert not out.mechanism_ambiguous.any()
+    for i, section in enumerate(secs):
+        result = analyze(section, aero=Theodorsen(), method=PK(), flow=flow())
+        assert result.flutter_speed is not None and result.sweep.aperiodic_points.any()
+        separation, band = continuation_separation(section, result)
+        margin = 2.0 * band + SEPARATION_FLOOR
+        assert abs(out.closest_separation[i] - separation) <= margin, (i, out.closest_separation[i], separation, band)
+        if abs(separation - 0.1) > margin:
+            assert MECHANISMS[out.mechanism[i]] == result.mechanism, i
 
 
 @validation(kind="property", source="the per-design k method (V-g, Theodorsen & Garrick 1940): the flutter point is "
@@ -339,3 +404,32 @@ def test_batched_roots_equal_the_per_design_continuation():
     tracked = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
     assert not tracked.lost.any()
     np.testing.assert_allclose(tracked.roots[0], reference, rtol=4e-6)
+
+
+@validation(kind="edge case", source="the per-design p-k continuation (numerics.pk_continuation): where its correction "
+            "of a root fails at its smallest step, the root has ceased to exist and the mode turns aperiodic",
+            tolerance="the batch's last speed between that continuation's last step with both roots oscillatory, less "
+                      "one smallest step (2^-20 of the envelope), and its first step with the mode aperiodic")
+def test_the_batched_tracking_ends_a_root_where_the_per_design_continuation_does():
+    """On grid steps of 25 m/s, each holding a fold: the step that fails is bisected, never stepped over (design 3
+    has a second root beyond its fold, on the S of the fixed point's curve, that a longer step lands on)."""
+    from wingflutter.flutter.pk import ZERO_SPEED, still_air_modes
+    from wingflutter.numerics import pk_continuation
+    from wingflutter.numerics.pk_batch import step_floor, track_roots
+    from wingflutter.numerics.pk_equation import PKEquation
+
+    rest = np.array([ZERO_SPEED * SPEED_MAX])
+    floor = step_floor(np.array([SPEED_MAX]))
+    for design in FOLD_DESIGNS:
+        fd = Theodorsen().frequency_domain(TypicalSection(semichord=B, **design), RHO)
+        lam0, shapes0, _ = still_air_modes(fd)
+        method = PK()
+        steps, _ = pk_continuation._continuation(PKEquation(fd), np.arange(0.0, SPEED_MAX + 1.0), lam0, shapes0,
+                                                 rest[0], method.tolerance, method.max_iterations)
+        ends = next(j for j, s in enumerate(steps) if np.any(s.state != pk_continuation.OSCILLATORY))
+        arrays = section_arrays(semichord=B, **design, density=RHO, lift_slope=2.0 * math.pi)
+        onset = harmonic_batch.harmonic_flutter(arrays, 0.0, SPEED_MAX)
+        start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
+        tracked = track_roots(arrays, start, slopes, np.array([[rest[0], 25.0, 50.0, 75.0, 100.0, 125.0, 150.0]]), floor)
+        np.testing.assert_array_equal(tracked.lost[0], steps[ends].state != pk_continuation.OSCILLATORY)
+        assert steps[ends - 1].speed - floor[0] <= tracked.last_speed[0] <= steps[ends].speed
