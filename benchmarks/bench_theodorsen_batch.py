@@ -75,8 +75,32 @@ def _rows(inputs: dict, lo: int, hi: int) -> dict:
 
 
 def _part(part: dict):
+    """The batch alone on a worker's designs."""
     out = solve_theodorsen_batch(**part)
-    return out.flutter_speed, out.mechanism, out.mechanism_decided
+    return out.flutter_speed, out.mechanism, out.mechanism_ambiguous
+
+
+def _end_to_end(part: dict):
+    """The batch and then, for the designs it leaves to the per-design classifier (``mechanism_ambiguous``),
+    the per-design p-k analysis, as a sweep runs them (``campaign.section_batch.with_per_design``)."""
+    out = solve_theodorsen_batch(**part)
+    mechanism = out.mechanism.copy()
+    left = np.flatnonzero(out.mechanism_ambiguous)
+    for i, result in zip(left, per_design(part, left, PK())):
+        mechanism[i] = MECHANISMS.index(result.mechanism)
+    return out.flutter_speed, mechanism, left.size
+
+
+def side_by_side(pool, tasks: dict, chunks, repeat: int) -> dict:
+    """Shortest wall time [s] of each task over ``repeat`` rounds, the tasks run alternately in each round
+    (so that all see the same load), and the value of the last call of each."""
+    best, values = {name: math.inf for name in tasks}, {}
+    for _ in range(repeat):
+        for name, task in tasks.items():
+            t0 = time.perf_counter()
+            values[name] = pool.map(task, chunks)
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return {name: (best[name], values[name]) for name in tasks}
 
 
 def section(inputs: dict, i: int) -> TypicalSection:
@@ -115,7 +139,7 @@ def main() -> None:
     numpy_out = []
     cpu_numpy = cpu_rate(lambda: numpy_out.append(solve_theodorsen_batch(**inputs, kernel="numpy")), n)
     np.testing.assert_array_equal(numpy_out[0].mechanism, out.mechanism)
-    np.testing.assert_array_equal(numpy_out[0].mechanism_decided, out.mechanism_decided)
+    np.testing.assert_array_equal(numpy_out[0].mechanism_ambiguous, out.mechanism_ambiguous)
     sep_diff = float(np.nanmax(np.abs(numpy_out[0].closest_separation - out.closest_separation)))
     t_bare, bare = best_of_with_result(lambda: solve_theodorsen_batch(**inputs, mechanism=False), r)
     cpu_bare = cpu_rate(lambda: solve_theodorsen_batch(**inputs, mechanism=False), n)
@@ -124,13 +148,14 @@ def main() -> None:
     halves = [_rows(inputs, 0, n // 2), _rows(inputs, n // 2, n)]
     warm = designs(2_000, seed=1)
     with multiprocessing.get_context("fork").Pool(2) as pool:
-        pool.map(_part, [_rows(warm, 0, 1_000), _rows(warm, 1_000, 2_000)])
-        t_two, parts = best_of_with_result(lambda: pool.map(_part, halves), r)
+        pool.map(_end_to_end, [_rows(warm, 0, 1_000), _rows(warm, 1_000, 2_000)])
+        timed = side_by_side(pool, {"batch": _part, "end to end": _end_to_end}, halves, r)
+    (t_two, parts), (t_end, ends) = timed["batch"], timed["end to end"]
     # The halves' windows differ in length (the longest of each block), so their round-off does.
     np.testing.assert_allclose(np.concatenate([p[0] for p in parts]), out.flutter_speed, rtol=1e-12)
-    # So may a design at the edge of what the batch decides (where both decide, the labels agree).
-    both = np.concatenate([p[2] for p in parts]) & out.mechanism_decided
-    np.testing.assert_array_equal(np.concatenate([p[1] for p in parts])[both], out.mechanism[both])
+    # So may a design at the edge of a label (a separation within round-off of the tolerance): counted.
+    halves_differ = int(np.sum(np.concatenate([p[1] for p in parts]) != out.mechanism))
+    left_two = sum(e[2] for e in ends)
 
     sample = np.linspace(0, n - 1, max(2, args.loop)).astype(int)
     t_pk, pk = best_of_with_result(lambda: per_design(inputs, sample, PK()), 1)
@@ -145,10 +170,10 @@ def main() -> None:
             else:
                 worst = max(worst, abs(got - value) / value)
     decided = [(MECHANISMS[out.mechanism[i]], result.mechanism) for result, i in zip(pk, sample)
-               if out.mechanism_decided[i]]
+               if not out.mechanism_ambiguous[i]]
     same = sum(a == b for a, b in decided)
     flutters = ~np.isnan(out.flutter_speed)
-    open_ = int(np.sum(flutters & ~out.mechanism_decided))
+    open_ = int(np.sum(out.mechanism_ambiguous))
 
     codes = np.bincount(out.status, minlength=6)
     print(f"designs: {n:,} (status counts flutter / from zero / none / divergence first / not converged: "
@@ -156,6 +181,7 @@ def main() -> None:
     rows = [("batch with mechanism, one process (wall)", n / t_one), ("batch with mechanism, one process (CPU)", cpu_one),
             ("same, numpy tracking, one process (CPU)", cpu_numpy),
             ("batch with mechanism, two processes (wall)", n / t_two),
+            ("end to end, two processes (wall)", n / t_end),
             ("batch without mechanism, one process (wall)", n / t_bare),
             ("batch without mechanism, one process (CPU)", cpu_bare),
             (f"per design, p-k ({sample.size} designs)", sample.size / t_pk),
@@ -163,14 +189,16 @@ def main() -> None:
     for label, rate in rows:
         print(f"{label:<46s} {rate:14,.0f} designs/s")
     print(f"mechanism hard / soft: {np.sum(out.mechanism == 2):,} / {np.sum(out.mechanism == 1):,}; left to the "
-          f"per-design analysis: {open_:,} of {int(flutters.sum()):,} flutter designs ({open_ / max(1, flutters.sum()):.1%})")
+          f"per-design analysis: {open_:,} of {int(flutters.sum()):,} flutter designs ({open_ / max(1, flutters.sum()):.1%}); "
+          f"end to end on two processes: {left_two:,}; labels of the halves differing from one batch: {halves_differ}")
     print(f"mechanism equal to per-design p-k on the sample: {same} of {len(decided)} decided")
     print(f"compiled against numpy tracking: labels equal, largest separation difference {sep_diff:.1e}; "
           f"ratio {cpu_one / cpu_numpy:.2f}")
     print(f"largest relative difference of U_F, batch against p-k and k  : {worst:.2e}   (bar 1e-8)")
     print(f"ratio batch (two processes) / per-design p-k                : {(n / t_two) / (sample.size / t_pk):12,.0f}")
     print(f"ratio batch (two processes) / per-design k method           : {(n / t_two) / (k_sample.size / t_k):12,.0f}")
-    print(f"batch with mechanism, one process (CPU): {cpu_one:,.0f} designs/s   (target >= 100,000)")
+    print(f"end to end, two processes (wall): {n / t_end:,.0f} designs/s   (target >= 100,000); "
+          f"batch alone {n / t_two:,.0f} in the same rounds")
 
 if __name__ == "__main__":
     main()

@@ -28,11 +28,19 @@ the closest relative separation of the p-k frequencies of the two structural mod
 continued from rest in all designs at once (:mod:`wingflutter.numerics.pk_batch`) over
 :data:`MECHANISM_POINTS` speeds graded towards U_F (where the frequencies of a hard flutter close
 fastest), then over :data:`FINE_POINTS` speeds about the grid minimum, and last at the closest
-approach of the frequencies' Hermite interpolants there. A design whose roots the
-batch cannot follow up to U_F, or whose lost branch could hide the minimum
-(:func:`~wingflutter.numerics.pk_batch.closest_separation`), is left undecided
-(``mechanism_decided`` False): :mod:`wingflutter.campaign.section_batch` classifies those designs
-one by one, by the per-design analysis (about 3 % of the flutter designs of the benchmark's ranges).
+approach of the frequencies' Hermite interpolants there. The roots are followed by the p-k
+continuation's own rule (:mod:`~wingflutter.numerics.pk_batch`): where a heavily damped root
+ceases to exist below U_F (its fixed point meets another and vanishes: a fold, on about 3 % of
+the flutter designs of the benchmark's ranges), the step that fails is bisected down to that
+continuation's smallest step, never stepped over, and the branch is lost there as the p-k method
+turns it aperiodic; the minimum is then over the speeds where both branches oscillate, as the
+rule takes it (:func:`~wingflutter.numerics.pk_batch.closest_separation`). Every design is so
+decided in the batch; only one without two oscillatory roots at rest would be
+``mechanism_ambiguous``, its label left to the per-design analysis
+(:mod:`wingflutter.campaign.section_batch`), as in the Jones / Peters batch. Near a fold the
+frequencies close like the square root of the distance to it, faster than a 1 m/s grid resolves:
+the per-design label there is that of its grid, the batch's that of the continuous range (the
+tests compare them within the grid's resolution).
 
 **Kernels.** With numba installed (the ``fast`` extra) the classification's search (the roots at
 rest, their tracking over the three grids, the separations and the Hermite closest approach) can
@@ -88,7 +96,7 @@ REST_MARGIN = 2.0**10
 # steps from 12 % of it at speed_min down to 0.4 % at U_F, where the frequencies of a hard flutter
 # close like sqrt(U_F - U) and the heavily damped root turns fastest (a uniform grid missed such
 # minima by up to 0.03 in the separation on the tests' designs); the steps are halved where a
-# correction fails (numerics.pk_batch.STEP_FLOOR), so they only need to be right for most designs.
+# correction fails (numerics.pk_batch.track_roots), so they only need to be right for most designs.
 MECHANISM_POINTS = 17
 GRADED = 1.0 - (1.0 - np.linspace(0.0, 1.0, MECHANISM_POINTS)) ** 2
 # Speeds of the fine search between the two neighbours of the coarse minimum: 4 steps of half a
@@ -181,7 +189,7 @@ def solve_theodorsen_batch(*, semichord, mass_per_span, pitch_inertia, elastic_a
     coalescence_tolerance : array_like
         epsilon_c [-] of :class:`~wingflutter.flutter.classify.Classifier`.
     mechanism : bool
-        Classify hard / soft (False leaves every flutter design undecided, for benchmarks of the
+        Classify hard / soft (False marks every flutter design ``mechanism_ambiguous``, for benchmarks of the
         boundary alone).
     kernel : {"auto", "fused", "numpy"}
         The root tracking of the classification: ``"fused"`` the compiled loop of
@@ -280,7 +288,7 @@ def _solve_block(x: dict, classify: bool, track) -> dict:
 
 
 def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
-    """The closest relative separation of the branch frequencies on [lo, U_F] per design, and where it is decided.
+    """The closest relative separation of the branch frequencies on [lo, U_F] per design (NaN where none).
 
     On :data:`MECHANISM_POINTS` speeds from lo to U_F (:data:`GRADED`; at lo alone where U_F = lo,
     which includes U_F = 0), preceded where lo > 0 by :data:`APPROACH_POINTS` from rest, the roots
