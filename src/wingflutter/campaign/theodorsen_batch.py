@@ -335,7 +335,9 @@ def _search(part: SectionArrays, still_air, rest, grid, before: int, floor):
     coarse, best = closest_separation(grid, tracked, before)
     r = np.flatnonzero(np.isfinite(coarse))
     a, b = np.maximum(best[r] - 1, before), np.minimum(best[r] + 1, grid.shape[1] - 1)
-    fine = grid[r, a, None] + (grid[r, b] - grid[r, a])[:, None] * _FINE_T
+    # Up to the last speed reached where the design was lost before the upper neighbour: the roots exist there.
+    top = np.minimum(grid[r, b], tracked.last_speed[r])
+    fine = grid[r, a, None] + (top - grid[r, a])[:, None] * _FINE_T
     sub = part.take(r)
     fine_tracked = track_roots(sub, tracked.roots[r, a], tracked.slopes[r, a], fine, floor[r])
     refined, fine_best = closest_separation(fine, fine_tracked, 0)

@@ -378,8 +378,9 @@ if AVAILABLE:
                                    last_speed, last_roots, first)
             if math.isfinite(coarse):
                 a, b = max(best - 1, first), min(best + 1, count - 1)
+                top = min(grid[i, b], last_speed[0])
                 for j in range(points):
-                    fine[j] = grid[i, a] + (grid[i, b] - grid[i, a]) * fine_t[j]
+                    fine[j] = grid[i, a] + (top - grid[i, a]) * fine_t[j]
                 refined, fine_best = _follow(fn, tests, sec, roots[a], tangents[a], fine, floor[i], fine_roots,
                                              fine_tangents, lost, last_speed, last_roots, 0)
                 if math.isfinite(refined):
