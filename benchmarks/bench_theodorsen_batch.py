@@ -7,26 +7,29 @@ Random typical sections in the sweep examples' ranges (mass ratio 5-100, r^2 0.1
 * by :func:`wingflutter.campaign.theodorsen_batch.solve_theodorsen_batch` with the hard / soft
   classification (the default) and without it (``mechanism=False``), in one process (wall and
   processor time), and with it in two worker processes on halves of the designs (the machine's
-  two cores); the classification both with the compiled root tracking (``kernel="fused"``, the
-  ``fast`` extra, the default from ``FUSED_MIN_DESIGNS`` designs) and with the numpy one
-  (``kernel="numpy"``), whose labels must be equal;
+  two cores), both the batch alone and **end to end**: the batch, then the per-design p-k
+  analysis of every design it leaves to the per-design classifier (``mechanism_ambiguous``), as a
+  sweep runs them; the two alternately in each round, so that both see the same load. The
+  classification both with the compiled root tracking (``kernel="fused"``, the ``fast`` extra,
+  the default from ``FUSED_MIN_DESIGNS`` designs) and with the numpy one (``kernel="numpy"``),
+  whose labels must be equal;
 * design by design with ``analyze(section, aero=Theodorsen(), method=PK())`` and ``KMethod()``
   (1 m/s speed grid) on a sample, whose flutter speeds the batch must equal to 1e-8 and whose
-  p-k mechanisms it must equal where it decides them.
+  p-k mechanisms it must equal.
 
-Prints designs per second of each, the ratios, and the share of flutter designs whose mechanism
-the batch leaves to the per-design analysis. Target: the batch >= 100,000 designs/s.
+Prints designs per second of each, the ratios, and the number of flutter designs whose mechanism
+the batch leaves to the per-design analysis. Target: end to end >= 100,000 designs/s.
 
-Measured side by side in one run (100,000 designs, one process, processor time, on the shared
-2-core machine under the load of other jobs): with the classification and the numpy tracking
-14,608 designs/s, with the compiled search 61,461 designs/s (4.2x; labels and decided designs
-equal, separations within 3.4e-13), the boundary alone 204,063 designs/s; U_F within 1.0e-13 of
-per-design p-k and k. On the idle machine (load 2, the same run): one process 61,067 designs/s
-wall, two processes 124,616 designs/s wall, the boundary alone 196,663. The batch leaves the
-mechanism of 2.8 % of the designs that flutter (2,143 of 77,864) to the per-design classifier,
-which a sweep runs design by design (about 70 ms each): not counted above. The tracking costs ~62 evaluations of det F per flutter design (24 steps
-of two roots, ~1.3 Newton iterations per root and step), ~160 ns each compiled (C(k) ~70 ns of
-it), ~11 us per design beside the boundary's ~5 us.
+Measured in one run (100,000 designs, the shared 2-core machine, load about 2 from other jobs):
+end to end on two processes 115,989 designs/s wall, the batch alone 115,871 in the same rounds:
+the batch decides the mechanism of all 77,864 designs that flutter (15,752 hard, 62,112 soft),
+none is left to the per-design classifier. One process: 60,033 designs/s wall, 60,002 processor
+time with the compiled search, 13,567 with the numpy tracking (4.4x; labels equal, separations
+within 1.3e-12), the boundary alone 206,969; U_F within 1.0e-13 of per-design p-k and k. The
+tracking costs ~68 evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton
+iterations per root and step, and the bisection of the folds of ~3 % of the designs down to the
+p-k continuation's smallest step), ~160 ns each compiled (C(k) ~70 ns of it), ~11 us per design
+beside the boundary's ~5 us.
 
 Run: ``python benchmarks/bench_theodorsen_batch.py [--designs N] [--loop M] [--repeat R]``
 (defaults 200,000, 8 and 3: about two minutes).

@@ -51,10 +51,11 @@ and separations up to round-off. By default the compiled loop runs where it pays
 in the process: batches of :data:`FUSED_MIN_DESIGNS` designs or more, and any batch once it is
 loaded (:func:`prepare_kernel`, which the sweep runner calls before its workers fork). On the
 benchmark's 100,000 random designs (``benchmarks/bench_theodorsen_batch.py``, one process,
-processor time, a shared loaded machine) the batch with the classification runs at 61,000
-designs/s compiled against 14,600 with numpy (the boundary alone: 204,000): the tracking's ~62
-evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton iterations each)
-dominate, at ~160 ns each compiled (C(k) ~70 ns of it).
+processor time, a shared loaded machine) the batch with the classification runs at 60,000
+designs/s compiled against 13,600 with numpy (the boundary alone: 207,000), and at 116,000
+designs/s end to end on two processes, none left to the per-design classifier: the tracking's ~68
+evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton iterations each, and
+the bisection of the folds of ~3 % of them) dominate, at ~160 ns each compiled (C(k) ~70 ns of it).
 
 Designs are solved in blocks of :data:`BLOCK`; no Python loop runs over designs outside the
 compiled kernel.
