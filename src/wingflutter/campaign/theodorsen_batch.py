@@ -28,11 +28,19 @@ the closest relative separation of the p-k frequencies of the two structural mod
 continued from rest in all designs at once (:mod:`wingflutter.numerics.pk_batch`) over
 :data:`MECHANISM_POINTS` speeds graded towards U_F (where the frequencies of a hard flutter close
 fastest), then over :data:`FINE_POINTS` speeds about the grid minimum, and last at the closest
-approach of the frequencies' Hermite interpolants there. A design whose roots the
-batch cannot follow up to U_F, or whose lost branch could hide the minimum
-(:func:`~wingflutter.numerics.pk_batch.closest_separation`), is left undecided
-(``mechanism_decided`` False): :mod:`wingflutter.campaign.section_batch` classifies those designs
-one by one, by the per-design analysis (about 3 % of the flutter designs of the benchmark's ranges).
+approach of the frequencies' Hermite interpolants there. The roots are followed by the p-k
+continuation's own rule (:mod:`~wingflutter.numerics.pk_batch`): where a heavily damped root
+ceases to exist below U_F (its fixed point meets another and vanishes: a fold, on about 3 % of
+the flutter designs of the benchmark's ranges), the step that fails is bisected down to that
+continuation's smallest step, never stepped over, and the branch is lost there as the p-k method
+turns it aperiodic; the minimum is then over the speeds where both branches oscillate, as the
+rule takes it (:func:`~wingflutter.numerics.pk_batch.closest_separation`). Every design is so
+decided in the batch; only one without two oscillatory roots at rest would be
+``mechanism_ambiguous``, its label left to the per-design analysis
+(:mod:`wingflutter.campaign.section_batch`), as in the Jones / Peters batch. Near a fold the
+frequencies close like the square root of the distance to it, faster than a 1 m/s grid resolves:
+the per-design label there is that of its grid, the batch's that of the continuous range (the
+tests compare them within the grid's resolution).
 
 **Kernels.** With numba installed (the ``fast`` extra) the classification's search (the roots at
 rest, their tracking over the three grids, the separations and the Hermite closest approach) can
@@ -43,10 +51,11 @@ and separations up to round-off. By default the compiled loop runs where it pays
 in the process: batches of :data:`FUSED_MIN_DESIGNS` designs or more, and any batch once it is
 loaded (:func:`prepare_kernel`, which the sweep runner calls before its workers fork). On the
 benchmark's 100,000 random designs (``benchmarks/bench_theodorsen_batch.py``, one process,
-processor time, a shared loaded machine) the batch with the classification runs at 61,000
-designs/s compiled against 14,600 with numpy (the boundary alone: 204,000): the tracking's ~62
-evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton iterations each)
-dominate, at ~160 ns each compiled (C(k) ~70 ns of it).
+processor time, a shared loaded machine) the batch with the classification runs at 60,000
+designs/s compiled against 13,600 with numpy (the boundary alone: 207,000), and at 116,000
+designs/s end to end on two processes, none left to the per-design classifier: the tracking's ~68
+evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton iterations each, and
+the bisection of the folds of ~3 % of them) dominate, at ~160 ns each compiled (C(k) ~70 ns of it).
 
 Designs are solved in blocks of :data:`BLOCK`; no Python loop runs over designs outside the
 compiled kernel.
@@ -67,7 +76,7 @@ from wingflutter.flutter.detection import growing_at_rest
 from wingflutter.flutter.pk import ZERO_SPEED
 from wingflutter.numerics.harmonic_batch import SectionArrays, harmonic_flutter, mixed_determinant, rest_roots
 from wingflutter.numerics.hurwitz import quadratic_roots
-from wingflutter.numerics.pk_batch import closest_separation, hermite_minimum, track_roots
+from wingflutter.numerics.pk_batch import closest_separation, hermite_minimum, step_floor, track_roots
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
 KERNELS = ("auto", "fused", "numpy")
@@ -88,7 +97,7 @@ REST_MARGIN = 2.0**10
 # steps from 12 % of it at speed_min down to 0.4 % at U_F, where the frequencies of a hard flutter
 # close like sqrt(U_F - U) and the heavily damped root turns fastest (a uniform grid missed such
 # minima by up to 0.03 in the separation on the tests' designs); the steps are halved where a
-# correction fails (numerics.pk_batch.STEP_FLOOR), so they only need to be right for most designs.
+# correction fails (numerics.pk_batch.track_roots), so they only need to be right for most designs.
 MECHANISM_POINTS = 17
 GRADED = 1.0 - (1.0 - np.linspace(0.0, 1.0, MECHANISM_POINTS)) ** 2
 # Speeds of the fine search between the two neighbours of the coarse minimum: 4 steps of half a
@@ -126,14 +135,16 @@ class TheodorsenBatchResult:
     unstable_from_zero : bool array
     mechanism : int8 array
         Index into :data:`wingflutter.campaign.batch.MECHANISMS` (``none``, ``soft``, ``hard``):
-        ``none`` where U_F is NaN, and where ``mechanism_decided`` is False.
+        ``none`` where U_F is NaN, and where ``mechanism_ambiguous``.
     closest_separation : float array
         The closest relative separation of the two branch frequencies on [speed_min, U_F] [-]
-        (module docstring); NaN where U_F is, and where ``mechanism_decided`` is False.
-    mechanism_decided : bool array
-        False where a design flutters but its p-k roots could not be tracked up to U_F in the
-        batch (:func:`~wingflutter.numerics.pk_batch.track_roots`): its mechanism is the
-        per-design analysis's to give.
+        (module docstring); NaN where U_F is, where ``mechanism_ambiguous``, and where the two
+        branches never both oscillate on that range (then ``soft``, as the per-design classifier says).
+    mechanism_ambiguous : bool array
+        A design with a flutter speed whose mechanism the batch leaves to the per-design classifier:
+        one without two oscillatory roots at rest (as in
+        :class:`~wingflutter.campaign.batch_state.StateBatchResult`), and every design that flutters
+        when the batch is asked not to classify (``mechanism=False``).
     """
 
     flutter_speed: np.ndarray
@@ -144,7 +155,7 @@ class TheodorsenBatchResult:
     unstable_from_zero: np.ndarray
     mechanism: np.ndarray
     closest_separation: np.ndarray
-    mechanism_decided: np.ndarray
+    mechanism_ambiguous: np.ndarray
 
 
 def section_arrays(*, semichord, mass_per_span, pitch_inertia, elastic_axis, cg_offset, plunge_stiffness,
@@ -179,7 +190,7 @@ def solve_theodorsen_batch(*, semichord, mass_per_span, pitch_inertia, elastic_a
     coalescence_tolerance : array_like
         epsilon_c [-] of :class:`~wingflutter.flutter.classify.Classifier`.
     mechanism : bool
-        Classify hard / soft (False leaves every flutter design undecided, for benchmarks of the
+        Classify hard / soft (False marks every flutter design ``mechanism_ambiguous``, for benchmarks of the
         boundary alone).
     kernel : {"auto", "fused", "numpy"}
         The root tracking of the classification: ``"fused"`` the compiled loop of
@@ -260,19 +271,25 @@ def _solve_block(x: dict, classify: bool, track) -> dict:
     k[from_zero] = np.inf
     decided = onset.decided | from_zero
     divergence = _divergence(sections)
+    flutters = ~np.isnan(speed)
     if classify:
-        separation, tracked = _closest_separation(sections, onset.still_air, speed, lo, hi, track)
+        separation = _closest_separation(sections, onset.still_air, speed, lo, hi, track)
+        # As the Jones / Peters batch: only a design without two oscillatory roots at rest is left open.
+        oscillatory = np.all(np.isfinite(onset.still_air) & (onset.still_air.imag > 0.0), axis=1)
+        ambiguous = flutters & ~oscillatory
     else:
-        separation, tracked = np.full(speed.shape, np.nan), np.isnan(speed)
-    # The rule of wingflutter.flutter.classify: hard where the closest separation is within the tolerance.
-    mechanism = np.where(np.isnan(separation), 0, np.where(separation <= tol, 2, 1)).astype(np.int8)
+        separation, ambiguous = np.full(speed.shape, np.nan), flutters
+    # The rule of wingflutter.flutter.classify: hard where the closest separation is within the tolerance, soft
+    # otherwise (also where the two branches never both oscillate on the range: no separation).
+    mechanism = np.where(~flutters | ambiguous, 0, np.where(separation <= tol, 2, 1)).astype(np.int8)
+    separation = np.where(ambiguous, np.nan, separation)
     return {"flutter_speed": speed, "flutter_frequency": omega, "reduced_frequency": k, "divergence_speed": divergence,
             "status": status_codes(speed, divergence, hi, from_zero, decided), "unstable_from_zero": from_zero,
-            "mechanism": mechanism, "closest_separation": separation, "mechanism_decided": tracked}
+            "mechanism": mechanism, "closest_separation": separation, "mechanism_ambiguous": ambiguous}
 
 
 def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
-    """The closest relative separation of the branch frequencies on [lo, U_F] per design, and where it is decided.
+    """The closest relative separation of the branch frequencies on [lo, U_F] per design (NaN where none).
 
     On :data:`MECHANISM_POINTS` speeds from lo to U_F (:data:`GRADED`; at lo alone where U_F = lo,
     which includes U_F = 0), preceded where lo > 0 by :data:`APPROACH_POINTS` from rest, the roots
@@ -286,11 +303,11 @@ def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
     """
     n = speed.size
     out = np.full(n, np.nan)
-    decided = np.ones(n, bool)
     rows = np.flatnonzero(~np.isnan(speed))
     if rows.size == 0:
-        return out, decided
+        return out
     rest = ZERO_SPEED * np.maximum(hi[rows], 1.0)
+    floor = step_floor(hi[rows])
     search = _search if track is track_roots else _compiled_search
     top = np.maximum(speed[rows], lo[rows])
     for group, before in ((lo[rows] == 0.0, 0), (lo[rows] > 0.0, APPROACH_POINTS)):
@@ -303,43 +320,43 @@ def _closest_separation(sections: SectionArrays, p0, speed, lo, hi, track):
         if before:
             grid = np.hstack([lo[i, None] * np.linspace(0.0, 1.0, before, endpoint=False), grid])
         grid = np.maximum(grid, rest[at, None])
-        out[i], decided[i] = search(part, p0[i], rest[at], grid, before)
-    return out, decided
+        out[i] = search(part, p0[i], rest[at], grid, before, floor[at])
+    return out
 
 
-def _search(part: SectionArrays, still_air, rest, grid, before: int):
-    """The closest separation from column ``before`` of ``grid`` (N, S) on and where it is decided, each (N,),
-    with numpy (:func:`_closest_separation`): the still-air roots ``still_air`` (N, 2) carried to the speeds
-    ``rest`` (N,) (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`) and tracked over the grid, then
-    over :data:`FINE_POINTS` speeds between the neighbours of its minimum, then to the closest approach of the
-    frequencies' Hermite interpolants about the fine minimum. Its compiled twin is
-    :func:`wingflutter.campaign.theodorsen_fused.search`."""
+def _search(part: SectionArrays, still_air, rest, grid, before: int, floor):
+    """The closest separation from column ``before`` of ``grid`` (N, S) on, (N,), with numpy
+    (:func:`_closest_separation`): the still-air roots ``still_air`` (N, 2) carried to the speeds ``rest``
+    (N,) (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`) and tracked over the grid with the
+    smallest steps ``floor`` (N,), then over :data:`FINE_POINTS` speeds between the neighbours of its minimum,
+    then to the closest approach of the frequencies' Hermite interpolants about the fine minimum. Its compiled
+    twin is :func:`wingflutter.campaign.theodorsen_fused.search`."""
     start, slopes = rest_roots(part, still_air, rest)
-    tracked = track_roots(part, start, slopes, grid)
-    coarse, ok, best = closest_separation(grid, tracked, before)
-    r = np.flatnonzero(ok)
+    tracked = track_roots(part, start, slopes, grid, floor)
+    coarse, best = closest_separation(grid, tracked, before)
+    r = np.flatnonzero(np.isfinite(coarse))
     a, b = np.maximum(best[r] - 1, before), np.minimum(best[r] + 1, grid.shape[1] - 1)
-    fine = grid[r, a, None] + (grid[r, b] - grid[r, a])[:, None] * _FINE_T
+    # Up to the last speed reached where the design was lost before the upper neighbour: the roots exist there.
+    top = np.minimum(grid[r, b], tracked.last_speed[r])
+    fine = grid[r, a, None] + (top - grid[r, a])[:, None] * _FINE_T
     sub = part.take(r)
-    fine_tracked = track_roots(sub, tracked.roots[r, a], tracked.slopes[r, a], fine)
-    refined, fine_ok, fine_best = closest_separation(fine, fine_tracked, 0)
-    f = np.flatnonzero(fine_ok)
+    fine_tracked = track_roots(sub, tracked.roots[r, a], tracked.slopes[r, a], fine, floor[r])
+    refined, fine_best = closest_separation(fine, fine_tracked, 0)
+    f = np.flatnonzero(np.isfinite(refined))
     closest, a = hermite_minimum(fine, fine_tracked, f, fine_best[f], 0)
     last = np.stack([fine[f, a], closest], axis=1)
-    final, final_ok, _ = closest_separation(
-        last, track_roots(sub.take(f), fine_tracked.roots[f, a], fine_tracked.slopes[f, a], last), 0)
+    final, _ = closest_separation(
+        last, track_roots(sub.take(f), fine_tracked.roots[f, a], fine_tracked.slopes[f, a], last, floor[r[f]]), 0)
     refined[f] = np.fmin(refined[f], final)
-    fine_ok[f] &= final_ok
     coarse[r] = np.fmin(coarse[r], refined)
-    ok[r] &= fine_ok
-    return np.where(ok, coarse, np.nan), ok
+    return coarse
 
 
-def _compiled_search(part: SectionArrays, still_air, rest, grid, before: int):
+def _compiled_search(part: SectionArrays, still_air, rest, grid, before: int, floor):
     """:func:`_search` in the compiled loop over designs (:func:`wingflutter.campaign.theodorsen_fused.search`)."""
     from wingflutter.campaign import theodorsen_fused
 
-    return theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T)
+    return theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T, floor)
 
 
 # The fine search's speeds, as fractions of the span between the coarse minimum's neighbours.
