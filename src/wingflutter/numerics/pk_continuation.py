@@ -211,8 +211,8 @@ def _continuation(eq, speeds, start, vectors, first_speed, tolerance, max_iterat
             h = 0.5 * (u1 - u)
             continue
         p1, left1, right1, dp1 = new
-        for j in np.flatnonzero(failed):
-            failed[j] = not _past_fold(eq, u1, last, j, (p1, left1, right1, dp1), failed, anchor, max_iterations)
+        if failed.any():
+            _past_fold(eq, u1, last, (p1, left1, right1, dp1), failed, anchor, max_iterations)
         state1 = last.state.copy()
         state1[failed] = APERIODIC
         step = _Step(u1, p1, dp1, left1, right1, state1, last.slots.copy())
@@ -232,22 +232,30 @@ def _continuation(eq, speeds, start, vectors, first_speed, tolerance, max_iterat
     return steps, failures
 
 
-def _past_fold(eq, u1, last: _Step, j: int, new, failed, tolerance, max_iterations) -> bool:
-    """Mode j's root at ``u1`` past a fold of its fixed point (:func:`~wingflutter.numerics.pk_fold.past_fold`),
-    written into ``new`` (roots, null vectors, tangents) where it is found, converges and is not
-    the root at ``u1`` of another mode that has one (not ``failed``); False (the mode is then
-    aperiodic or lost) otherwise."""
-    found = past_fold(eq, last.speed, complex(last.p[j]), last.left[j], last.right[j], u1, tolerance, max_iterations)
-    if found is None:
-        return False
-    q, lq, rq, dq, conv, _ = newton(eq, u1, np.array([found[0]]), found[1][None], found[2][None], tolerance,
-                                    max_iterations)
-    others = np.flatnonzero((last.state == OSCILLATORY) & ~failed & (np.arange(last.p.size) != j))
-    if not conv[0] or _coincident(np.concatenate([q, new[0][others]]))[0]:
-        return False
-    for array, value in zip(new, (q[0], lq[0], rq[0], dq[0])):
-        array[j] = value
-    return True
+def _past_fold(eq, u1, last: _Step, new, failed, tolerance, max_iterations) -> None:
+    """The failed modes' roots at ``u1`` past a fold of their fixed points
+    (:func:`~wingflutter.numerics.pk_fold.past_fold`), written into ``new`` (roots, null vectors,
+    tangents) where found, converged and not the root at ``u1`` of another mode; those modes are
+    cleared from ``failed`` (in place). The others stay failed (aperiodic or lost)."""
+    modes = np.flatnonzero(failed)
+    left, right = last.left[modes].copy(), last.right[modes].copy()
+
+    def evaluate(points, speed, p):
+        ev = eq.evaluate(speed, p, left[points], right[points])
+        left[points], right[points] = ev.left, ev.right
+        return ev.r, ev.r_sigma, ev.r_omega, ev.r_speed
+
+    guess, found = past_fold(evaluate, np.full(modes.size, last.speed), last.p[modes], np.full(modes.size, u1),
+                             tolerance, max_iterations)
+    for i in np.flatnonzero(found):
+        j = modes[i]
+        q, lq, rq, dq, conv, _ = newton(eq, u1, guess[i:i + 1], left[i:i + 1], right[i:i + 1], tolerance,
+                                        max_iterations)
+        others = np.flatnonzero((last.state == OSCILLATORY) & ~failed & (np.arange(last.p.size) != j))
+        if conv[0] and not _coincident(np.concatenate([q, new[0][others]]))[0]:
+            for array, value in zip(new, (q[0], lq[0], rq[0], dq[0])):
+                array[j] = value
+            failed[j] = False
 
 
 def _trial(eq, u1, last: _Step, tolerance, max_iterations):
