@@ -17,7 +17,7 @@ def tracked_frequencies(speeds, omega, slope) -> Tracked:
     roots = (-1.0 + 1j * omega)[None]
     slopes = (0.0 + 1j * slope)[None]
     return Tracked(roots=roots, slopes=slopes, lost=np.zeros((1, 2), bool), last_speed=speeds[:, -1],
-                   last_roots=roots[:, -1])
+                   last_roots=roots[:, -1], folds=np.zeros(roots.shape[:2], bool))
 
 
 def test_hermite_minimum_finds_the_closest_approach_of_cubic_frequencies():

@@ -354,9 +354,11 @@ if AVAILABLE:
             start[j] = p0[j] + speed * slopes[j]
 
     @_jit
-    def _search_all(fn, tests, packed, still_air, rest, grid, floor, first, fine_t, samples, basis, separation):
+    def _search_all(fn, tests, packed, still_air, rest, grid, floor, first, fine_t, samples, basis, separation,
+                    folded):
         # theodorsen_batch._search of every design: the coarse grid, the fine one about its minimum, and the
-        # closest approach of the Hermite interpolants about the fine minimum.
+        # closest approach of the Hermite interpolants about the fine minimum; folded[i] where a branch of
+        # design i was lost at a fold on any of them (theodorsen_batch._compiled_search searches those again).
         count, points = grid.shape[1], fine_t.size
         roots = np.empty((count, 2), np.complex128)
         tangents = np.empty((count, 2), np.complex128)
@@ -376,6 +378,7 @@ if AVAILABLE:
             _rest(fn, sec, still_air[i], rest[i], start, slopes)
             coarse, best = _follow(fn, tests, sec, start, slopes, grid[i], floor[i], roots, tangents, lost,
                                    last_speed, last_roots, first)
+            folded[i] = lost[0] or lost[1]
             if math.isfinite(coarse):
                 a, b = max(best - 1, first), min(best + 1, count - 1)
                 top = min(grid[i, b], last_speed[0])
@@ -383,11 +386,13 @@ if AVAILABLE:
                     fine[j] = grid[i, a] + (top - grid[i, a]) * fine_t[j]
                 refined, fine_best = _follow(fn, tests, sec, roots[a], tangents[a], fine, floor[i], fine_roots,
                                              fine_tangents, lost, last_speed, last_roots, 0)
+                folded[i] = folded[i] or lost[0] or lost[1]
                 if math.isfinite(refined):
                     closest, a = _hermite(fine, fine_roots, fine_tangents, fine_best, 0, samples, basis)
                     end[0], end[1] = fine[a], closest
                     final, _ = _follow(fn, tests, sec, fine_roots[a], fine_tangents[a], end, floor[i], end_roots,
                                        end_tangents, lost, last_speed, last_roots, 0)
+                    folded[i] = folded[i] or lost[0] or lost[1]
                     refined = _fmin(refined, final)
                 coarse = _fmin(coarse, refined)
             separation[i] = coarse
@@ -429,7 +434,9 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
                np.ascontiguousarray(slopes, complex), speeds, np.ascontiguousarray(floor, float),
                roots, tangents, lost, last_speed, last_roots)
     _state["loaded"] = True
-    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=last_speed, last_roots=last_roots)
+    # The compiled tracking ends a branch at a fold (search's ``folded``): it continues none past one.
+    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=last_speed, last_roots=last_roots,
+                   folds=np.zeros(roots.shape[:2], bool))
 
 
 def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t, floor) -> np.ndarray:
@@ -438,16 +445,19 @@ def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t, f
     (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`), tracked over ``grid`` (N, S) with the smallest
     steps ``floor`` (N,) and their separation taken from column ``first`` on, then over the speeds ``fine_t``
     (fractions of the span between the grid minimum's neighbours), then at the Hermite interpolants' closest
-    approach: the separation (N,) [-]. Needs :data:`AVAILABLE`."""
+    approach: the separation (N,) [-], and where a branch was lost at a fold on the way (N,) bool (the
+    compiled tracking ends a branch there; the numpy tracking continues it past the fold where it can,
+    :mod:`wingflutter.numerics.pk_batch`). Needs :data:`AVAILABLE`."""
     grid = np.ascontiguousarray(grid, float)
     n = grid.shape[0]
     separation = np.empty(n)
+    folded = np.zeros(n, bool)
     _search_all(ADDRESSES, _tests(), _pack(sections), np.ascontiguousarray(still_air, complex),
                 np.ascontiguousarray(rest, float), grid, np.ascontiguousarray(floor, float), first,
                 np.ascontiguousarray(fine_t, float), pk_batch._HERMITE_T, np.ascontiguousarray(pk_batch._HERMITE_BASIS),
-                separation)
+                separation, folded)
     _state["loaded"] = True
-    return separation
+    return separation, folded
 
 
 __all__ = ["AVAILABLE", "loaded", "search", "track_roots"]

@@ -37,6 +37,7 @@ import numpy as np
 
 from wingflutter.numerics.harmonic_batch import SectionArrays, pk_determinant
 from wingflutter.numerics.pk_continuation import CAPTURE, CONTRACTION, STEP_FLOOR
+from wingflutter.numerics.pk_fold import past_fold
 
 # Newton iterations per speed; from the tangent prediction of a step of an eighth of the range
 # the correction converges quadratically in 3 to 5, so reaching this limit means no convergence.
@@ -72,6 +73,9 @@ class Tracked:
         lost, the nearest to its loss that its halved steps reached (within ``floor``).
     last_roots : ndarray (N, 2) complex
         The roots [1/s] there.
+    folds : ndarray (N, S) of bool
+        Where a branch was continued past a fold (:mod:`wingflutter.numerics.pk_fold`) in the step
+        up to that speed: the branch is another there, and its frequency is not continuous over it.
     """
 
     roots: np.ndarray
@@ -79,6 +83,7 @@ class Tracked:
     lost: np.ndarray
     last_speed: np.ndarray
     last_roots: np.ndarray
+    folds: np.ndarray
 
 
 def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracked:
@@ -109,6 +114,7 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
     tangents = roots.copy()
     tangents[:, 0] = slopes
     lost = np.zeros((n, 2), bool)
+    folds = np.zeros((n, count), bool)
     p, dp = np.asarray(start, complex).copy(), np.asarray(slopes, complex).copy()
     curvature = np.zeros_like(p)
     cubic = np.zeros_like(p)
@@ -133,6 +139,17 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
         ok &= _square(q - pred) <= gap
         ok &= (_square(q[:, 0] - q[:, 1]) > COINCIDENT * COINCIDENT * np.max(_square(q), axis=1))[:, None]
         good = ok.all(axis=1)
+        # A step that fails at the smallest step has located a fold of a branch's fixed point: the
+        # branch continues past it on the upper branch of an S where there is one (numerics.pk_fold),
+        # as the p-k continuation's does, and is lost only where there is none.
+        at_floor = np.flatnonzero(~good & (0.5 * h[:, 0] < floor[rows]))
+        fresh = np.zeros(rows.size, bool)
+        if at_floor.size:
+            jumped = _past_fold(sections, rows[at_floor], u[rows[at_floor]], p[rows[at_floor]], u1[at_floor],
+                                q[at_floor], ok[at_floor])
+            q[at_floor], dq[at_floor] = jumped[0], jumped[1]
+            fresh[at_floor] = jumped[2]
+            good |= fresh
         g, hg = rows[good], h[good]
         with np.errstate(divide="ignore", invalid="ignore"):
             # The cubic through the last two roots and their tangents (p(u + t) = p + dp t +
@@ -140,9 +157,11 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
             # order in the step, which saves a Newton iteration on a fifth of the corrections.
             a_ = (p[g] - q[good] + hg * dq[good]) / hg**2
             b_ = (dp[g] - dq[good]) / hg
-            curvature[g] = np.where(hg > 0.0, 3.0 * a_ + b_, 0.0)
-            cubic[g] = np.where(hg > 0.0, (2.0 * a_ + b_) / hg, 0.0)
+            # Past a fold the branch is another: its prediction starts again from the tangent.
+            curvature[g] = np.where((hg > 0.0) & ~fresh[good][:, None], 3.0 * a_ + b_, 0.0)
+            cubic[g] = np.where((hg > 0.0) & ~fresh[good][:, None], (2.0 * a_ + b_) / hg, 0.0)
         p[g], dp[g], u[g] = q[good], dq[good], u1[good]
+        folds[rows[fresh], column[rows[fresh]]] = True
         bad[g[u1[good] >= bad[g]]] = np.inf
         reached = g[u1[good] >= target[good]]
         roots[reached, column[reached]] = p[reached]
@@ -161,7 +180,29 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
         gone = step[f] < floor[f]
         lost[f[gone]] = ~ok[~good][gone]
         active[f[gone]] = False
-    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=u, last_roots=p)
+    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=u, last_roots=p, folds=folds)
+
+
+def _past_fold(sections: SectionArrays, rows, speed, p, target, q, ok):
+    """The designs ``rows``' roots at ``target`` (R,) [m/s] where a branch failed (``ok`` (R, 2)
+    False) at the smallest step from ``p`` (R, 2) [1/s] at ``speed`` (R,) [m/s]: the failed branches
+    continued past their folds (:func:`~wingflutter.numerics.pk_fold.past_fold` on det F), the others
+    kept (``q``). Returns the roots and tangents at ``target``, each (R, 2), and which designs have
+    both (R,) (found, converged, not coincident)."""
+    design, branch = np.nonzero(~ok)
+
+    def evaluate(points, u, root):
+        return pk_determinant(sections.take(rows[design[points]]), root, u)
+
+    guess, found = past_fold(evaluate, speed[design], p[design, branch], target[design], STOP, NEWTON_LIMIT)
+    start = q.copy()
+    start[design, branch] = guess
+    both = np.ones(rows.size, bool)
+    both[design[~found]] = False
+    new, slopes, converged = _correct(sections, rows, target, np.where(both[:, None], start, p))
+    both &= converged.all(axis=1)
+    both &= _square(new[:, 0] - new[:, 1]) > COINCIDENT * COINCIDENT * np.max(_square(new), axis=1)
+    return new, slopes, both
 
 
 def step_floor(speed_max):
@@ -277,7 +318,8 @@ def closest_separation(speeds, tracked: Tracked, first: int):
     difference = np.where(finite, omega[..., 0] - omega[..., 1], np.nan)
     with np.errstate(invalid="ignore"):
         ratio = np.where(finite, (difference / (omega[..., 0] + omega[..., 1])) ** 2, np.inf)
-        crossing = np.any(difference[:, 1:] * difference[:, :-1] <= 0.0, axis=1)
+        # A sign change over a step past a fold is no crossing: the branch there is another.
+        crossing = np.any((difference[:, 1:] * difference[:, :-1] <= 0.0) & ~tracked.folds[:, first + 1:], axis=1)
     # The last speed reached counts where the design was lost inside the searched speeds.
     ends = tracked.lost.any(axis=1) & (tracked.last_speed >= speeds[:, first])
     last = np.where(finite.any(axis=1), finite.shape[1] - 1 - np.argmax(finite[:, ::-1], axis=1), 0)
@@ -285,7 +327,8 @@ def closest_separation(speeds, tracked: Tracked, first: int):
     with np.errstate(invalid="ignore"):
         end_difference = end[:, 0] - end[:, 1]
         end_ratio = np.where(ends, (end_difference / (end[:, 0] + end[:, 1])) ** 2, np.inf)
-        crossing |= ends & (difference[rows, last] * end_difference <= 0.0)
+        after = tracked.folds[rows, np.minimum(first + last + 1, tracked.folds.shape[1] - 1)]
+        crossing |= ends & ~after & (difference[rows, last] * end_difference <= 0.0)
     best = np.fmin(np.min(ratio, axis=1), np.where(np.isfinite(end_ratio), end_ratio, np.inf))
     separation = np.where(crossing, 0.0, np.where(np.isfinite(best), 2.0 * np.sqrt(best), np.nan))
     return separation, first + np.argmin(ratio, axis=1)
