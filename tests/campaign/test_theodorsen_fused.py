@@ -60,10 +60,7 @@ def test_fused_classification_equals_the_numpy_path():
 
 
 def test_fused_tracking_equals_the_numpy_path_where_designs_are_lost():
-    """Roots followed past the flutter speed to 250 m/s: steps halved, branches lost, as in numpy. The
-    compiled tracking ends a branch at every fold; the numpy tracking continues one past its fold
-    where the fixed points form an S (numerics.pk_fold), and the batch searches such designs again
-    with numpy (theodorsen_batch._compiled_search): elsewhere the two are the same."""
+    """Roots followed past the flutter speed to 250 m/s: steps halved, branches lost, as in numpy."""
     inputs = designs(60, seed=8)
     for name in ("speed_min", "speed_max"):
         inputs.pop(name)
@@ -72,20 +69,14 @@ def test_fused_tracking_equals_the_numpy_path_where_designs_are_lost():
     rest = np.full(arrays.size, ZERO_SPEED * 250.0)
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
-    numpy_path = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
-    compiled = theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
-    assert numpy_path.lost.any() and not numpy_path.lost.all()
-    # Where the compiled path loses no branch, neither path met a fold: the same roots. Where it loses
-    # one, the numpy path reaches at least as far (the same loss, or past the fold).
-    same = ~compiled.lost.any(axis=1)
-    folded = ~same
-    assert folded.any()
-    assert np.all(numpy_path.last_speed[folded] >= compiled.last_speed[folded] * (1.0 - ROUND_OFF))
-    np.testing.assert_array_equal(numpy_path.lost[same], False)
-    np.testing.assert_array_equal(np.isnan(compiled.roots[same]), np.isnan(numpy_path.roots[same]))
-    np.testing.assert_allclose(compiled.last_speed[same], numpy_path.last_speed[same], rtol=ROUND_OFF)
+    expected = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
+    got = theodorsen_fused.track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
+    assert expected.lost.any() and not expected.lost.all()
+    np.testing.assert_array_equal(got.lost, expected.lost)
+    np.testing.assert_array_equal(np.isnan(got.roots), np.isnan(expected.roots))
+    np.testing.assert_allclose(got.last_speed, expected.last_speed, rtol=ROUND_OFF)
     for field in ("roots", "slopes", "last_roots"):
-        np.testing.assert_allclose(getattr(compiled, field)[same], getattr(numpy_path, field)[same], rtol=ROUND_OFF)
+        np.testing.assert_allclose(getattr(got, field), getattr(expected, field), rtol=ROUND_OFF)
 
 
 @pytest.mark.parametrize("k", [0.0, 1e-25, 1e-3, 0.5, 29.9, 30.1, 500.0, 999.0, 1e3, 1e6, -0.7])
@@ -165,8 +156,5 @@ def test_compiled_search_equals_the_numpy_search_where_designs_are_lost(before):
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
     floor = step_floor(np.full(arrays.size, 250.0))
     expected = theodorsen_batch._search(arrays, onset.still_air, rest, grid, before, floor)
-    got, folded = theodorsen_fused.search(arrays, onset.still_air, rest, grid, before, theodorsen_batch._FINE_T, floor)
-    assert folded.any() and not folded.all()
-    np.testing.assert_allclose(got[~folded], expected[~folded], rtol=0.0, atol=ROUND_OFF)
-    searched = theodorsen_batch._compiled_search(arrays, onset.still_air, rest, grid, before, floor)
-    np.testing.assert_allclose(searched, expected, rtol=0.0, atol=ROUND_OFF)
+    got = theodorsen_fused.search(arrays, onset.still_air, rest, grid, before, theodorsen_batch._FINE_T, floor)
+    np.testing.assert_allclose(got, expected, rtol=0.0, atol=ROUND_OFF)

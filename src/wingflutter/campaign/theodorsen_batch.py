@@ -353,20 +353,10 @@ def _search(part: SectionArrays, still_air, rest, grid, before: int, floor):
 
 
 def _compiled_search(part: SectionArrays, still_air, rest, grid, before: int, floor):
-    """:func:`_search` in the compiled loop over designs (:func:`wingflutter.campaign.theodorsen_fused.search`).
-
-    The compiled tracking ends a branch at a fold; the designs where one did (a few per cent of those
-    that flutter) are searched again by :func:`_search`, whose tracking continues a branch past its fold
-    where the fixed points form an S (:mod:`wingflutter.numerics.pk_fold`): one rule, the continuation
-    past a fold written once."""
+    """:func:`_search` in the compiled loop over designs (:func:`wingflutter.campaign.theodorsen_fused.search`)."""
     from wingflutter.campaign import theodorsen_fused
 
-    separation, folded = theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T, floor)
-    again = np.flatnonzero(folded)
-    if again.size:
-        separation[again] = _search(part.take(again), still_air[again], rest[again], grid[again], before,
-                                    floor[again])
-    return separation
+    return theodorsen_fused.search(part, still_air, rest, grid, before, _FINE_T, floor)
 
 
 # The fine search's speeds, as fractions of the span between the coarse minimum's neighbours.

@@ -43,7 +43,7 @@ import sys
 import numpy as np
 
 from wingflutter.numerics.harmonic_batch import SectionArrays
-from wingflutter.numerics import pk_batch, pk_continuation
+from wingflutter.numerics import pk_batch, pk_continuation, pk_fold
 from wingflutter.numerics.pk_batch import Tracked
 
 try:
@@ -208,8 +208,91 @@ if AVAILABLE:
         return p, dp, False
 
     @_jit
-    def _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots):
-        # pk_batch.track_roots of one design (module docstring of pk_batch).
+    def _arc_jacobian(r_s, r_w, r_u, unit, unit_u):
+        # pk_fold._jacobian of one point: the rows (Re, Im) of [r_s, r_w, r_u] in the scaled coordinates.
+        a, b, c = r_s * unit, r_w * unit, r_u * unit_u
+        return a.real, b.real, c.real, a.imag, b.imag, c.imag
+
+    @_jit
+    def _arc_tangent(j00, j01, j02, j10, j11, j12):
+        # pk_fold._tangent of one point: the unit cross product of the Jacobian's rows.
+        t0, t1, t2 = j01 * j12 - j02 * j11, j02 * j10 - j00 * j12, j00 * j11 - j01 * j10
+        norm = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+        return t0 / norm, t1 / norm, t2 / norm
+
+    @_jit
+    def _det3(a00, a01, a02, a10, a11, a12, a20, a21, a22):
+        return a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
+
+    @_jit
+    def _arc_correct(fn, tests, sec, x0, x1, x2, t0, t1, t2, unit, unit_u):
+        # pk_fold._correct of one point: (converged, the point, its last Jacobian's six entries).
+        y0, y1, y2 = x0, x1, x2
+        j = (math.nan, math.nan, math.nan, math.nan, math.nan, math.nan)
+        previous = math.inf
+        for _ in range(int(tests[0])):
+            p, u = complex(y0 * unit, y1 * unit), y2 * unit_u
+            if not (p.imag > 0.0 and u > 0.0):
+                return False, y0, y1, y2, j
+            r, r_s, r_w, r_u = _determinant(fn, sec, p, u)
+            j = _arc_jacobian(r_s, r_w, r_u, unit, unit_u)
+            e0, e1, e2 = -r.real, -r.imag, -(t0 * (y0 - x0) + t1 * (y1 - x1) + t2 * (y2 - x2))
+            det = _det3(j[0], j[1], j[2], j[3], j[4], j[5], t0, t1, t2)
+            d0 = _det3(e0, j[1], j[2], e1, j[4], j[5], e2, t1, t2) / det
+            d1 = _det3(j[0], e0, j[2], j[3], e1, j[5], t0, e2, t2) / det
+            d2 = _det3(j[0], j[1], e0, j[3], j[4], e1, t0, t1, e2) / det
+            length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            if not (math.isfinite(length) and length <= tests[5] * previous):
+                return False, y0, y1, y2, j
+            y0, y1, y2 = y0 + d0, y1 + d1, y2 + d2
+            previous = length
+            if length <= tests[1]:
+                return True, y0, y1, y2, j
+        return False, y0, y1, y2, j
+
+    @_jit
+    def _past_fold(fn, tests, sec, speed, p, target):
+        # pk_fold.past_fold of one point on det F (pk_batch._past_fold): (guess at target, found).
+        arc_length, max_step, max_steps, first_step, step_floor = tests[6], tests[7], tests[8], tests[9], tests[10]
+        unit, unit_u = abs(p), max(abs(speed), abs(target))
+        x0, x1, x2 = p.real / unit, p.imag / unit, speed / unit_u
+        _, r_s, r_w, r_u = _determinant(fn, sec, p, speed)
+        j = _arc_jacobian(r_s, r_w, r_u, unit, unit_u)
+        t0, t1, t2 = _arc_tangent(j[0], j[1], j[2], j[3], j[4], j[5])
+        if not (math.isfinite(t0) and math.isfinite(t1) and math.isfinite(t2)):
+            return complex(math.nan, math.nan), False
+        if t2 < 0.0:
+            t0, t1, t2 = -t0, -t1, -t2
+        step = max_step * first_step
+        travelled = 0.0
+        for _ in range(int(max_steps)):
+            ok, y0, y1, y2, j = _arc_correct(fn, tests, sec, x0 + step * t0, x1 + step * t1, x2 + step * t2,
+                                             t0, t1, t2, unit, unit_u)
+            if not ok:
+                step *= 0.5
+                if step < max_step * step_floor:
+                    break
+                continue
+            if not (y1 > 0.0 and y2 > 0.0):
+                break
+            n0, n1, n2 = _arc_tangent(j[0], j[1], j[2], j[3], j[4], j[5])
+            if n0 * t0 + n1 * t1 + n2 * t2 < 0.0:
+                n0, n1, n2 = -n0, -n1, -n2
+            if y2 * unit_u >= target:
+                s = (target / unit_u - x2) / (y2 - x2)
+                return complex((x0 + s * (y0 - x0)) * unit, (x1 + s * (y1 - x1)) * unit), True
+            travelled += math.sqrt((y0 - x0) ** 2 + (y1 - x1) ** 2 + (y2 - x2) ** 2)
+            x0, x1, x2, t0, t1, t2 = y0, y1, y2, n0, n1, n2
+            step = min(2.0 * step, max_step)
+            if travelled >= arc_length:
+                break
+        return complex(math.nan, math.nan), False
+
+    @_jit
+    def _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots, folds):
+        # pk_batch.track_roots of one design (module docstring of pk_batch): a branch that fails at the
+        # smallest step is continued past its fold where it can (_past_fold), and the tracking goes on
+        # from the speed past it as pk_batch._resume does.
         count = speeds.size
         roots[0, 0], roots[0, 1] = start[0], start[1]
         tangents[0, 0], tangents[0, 1] = slopes[0], slopes[1]
@@ -256,16 +339,34 @@ if AVAILABLE:
                 bad = min(bad, u1)
                 step = 0.5 * h
                 if step < floor:
-                    lost[0], lost[1] = not ok0, not ok1
-                    active = False
+                    g0, found0 = (q0, True) if ok0 else _past_fold(fn, tests, sec, u, p0, u1)
+                    g1, found1 = (q1, True) if ok1 else _past_fold(fn, tests, sec, u, p1, u1)
+                    past = found0 and found1
+                    if past:
+                        n0, nd0, past0 = _correct(fn, tests, sec, u1, g0)
+                        n1, nd1, past1 = _correct(fn, tests, sec, u1, g1)
+                        past = past0 and past1 and (
+                            _square(n0 - n1) > tests[4] * tests[4] * max(_square(n0), _square(n1)))
+                    if past:
+                        # As pk_batch._resume: from the speed past the fold, the roots there and a new
+                        # prediction, with the grid's next speed as the first step.
+                        p0, p1, dp0, dp1, u = n0, n1, nd0, nd1, u1
+                        c0, c1, e0, e1 = 0.0j, 0.0j, 0.0j, 0.0j
+                        bad = math.inf
+                        folds[column] = True
+                        step = speeds[column] - u1
+                    else:
+                        lost[0], lost[1] = not ok0, not ok1
+                        active = False
         last_speed[0] = u
         last_roots[0], last_roots[1] = p0, p1
 
     @_jit
-    def _track_all(fn, tests, packed, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots):
+    def _track_all(fn, tests, packed, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots,
+                   folds):
         for i in range(packed.shape[0]):
             _track(fn, tests, packed[i], start[i], slopes[i], speeds[i], floor[i], roots[i], tangents[i], lost[i],
-                   last_speed[i:i + 1], last_roots[i])
+                   last_speed[i:i + 1], last_roots[i], folds[i])
 
 
     @_jit
@@ -278,7 +379,7 @@ if AVAILABLE:
         return min(x, y)
 
     @_jit
-    def _separation(speeds, roots, lost, last_speed, last_roots, first):
+    def _separation(speeds, roots, lost, last_speed, last_roots, folds, first):
         # pk_batch.closest_separation of one design: (separation, column of the grid minimum).
         count = speeds.size
         smallest = math.inf
@@ -286,15 +387,17 @@ if AVAILABLE:
         crossing = False
         previous = math.nan
         last_difference = math.nan
+        last_column = first
         for j in range(first, count):
             w0, w1 = roots[j, 0].imag, roots[j, 1].imag
             if math.isfinite(w0) and math.isfinite(w1):
                 difference = w0 - w1
                 ratio = (difference / (w0 + w1)) ** 2
                 last_difference = difference
+                last_column = j
             else:
                 difference, ratio = math.nan, math.inf
-            if j > first and difference * previous <= 0.0:
+            if j > first and difference * previous <= 0.0 and not folds[j]:
                 crossing = True
             previous = difference
             if ratio < smallest:
@@ -303,7 +406,8 @@ if AVAILABLE:
         end0, end1 = last_roots[0].imag, last_roots[1].imag
         end_difference = end0 - end1
         end_ratio = (end_difference / (end0 + end1)) ** 2 if ends else math.inf
-        crossing = crossing or (ends and last_difference * end_difference <= 0.0)
+        after = folds[min(last_column + 1, count - 1)]
+        crossing = crossing or (ends and not after and last_difference * end_difference <= 0.0)
         best = _fmin(smallest, end_ratio if math.isfinite(end_ratio) else math.inf)
         if crossing:
             return 0.0, column
@@ -334,15 +438,17 @@ if AVAILABLE:
         return speed, start
 
     @_jit
-    def _follow(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots, first):
+    def _follow(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots, folds,
+                first):
         # track_roots then closest_separation of one design on its own scratch arrays (reset here).
         roots[:] = complex(math.nan, math.nan)
         tangents[:] = complex(math.nan, math.nan)
+        folds[:] = False
         lost[0], lost[1] = False, False
         last_speed[0] = speeds[0]
         last_roots[0], last_roots[1] = start[0], start[1]
-        _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots)
-        return _separation(speeds, roots, lost, last_speed[0], last_roots, first)
+        _track(fn, tests, sec, start, slopes, speeds, floor, roots, tangents, lost, last_speed, last_roots, folds)
+        return _separation(speeds, roots, lost, last_speed[0], last_roots, folds, first)
 
     @_jit
     def _rest(fn, sec, p0, speed, start, slopes):
@@ -354,11 +460,9 @@ if AVAILABLE:
             start[j] = p0[j] + speed * slopes[j]
 
     @_jit
-    def _search_all(fn, tests, packed, still_air, rest, grid, floor, first, fine_t, samples, basis, separation,
-                    folded):
+    def _search_all(fn, tests, packed, still_air, rest, grid, floor, first, fine_t, samples, basis, separation):
         # theodorsen_batch._search of every design: the coarse grid, the fine one about its minimum, and the
-        # closest approach of the Hermite interpolants about the fine minimum; folded[i] where a branch of
-        # design i was lost at a fold on any of them (theodorsen_batch._compiled_search searches those again).
+        # closest approach of the Hermite interpolants about the fine minimum.
         count, points = grid.shape[1], fine_t.size
         roots = np.empty((count, 2), np.complex128)
         tangents = np.empty((count, 2), np.complex128)
@@ -369,6 +473,9 @@ if AVAILABLE:
         fine = np.empty(points)
         end = np.empty(2)
         lost = np.zeros(2, np.bool_)
+        folds = np.zeros(count, np.bool_)
+        fine_folds = np.zeros(points, np.bool_)
+        end_folds = np.zeros(2, np.bool_)
         last_speed = np.empty(1)
         last_roots = np.empty(2, np.complex128)
         start = np.empty(2, np.complex128)
@@ -377,22 +484,19 @@ if AVAILABLE:
             sec = packed[i]
             _rest(fn, sec, still_air[i], rest[i], start, slopes)
             coarse, best = _follow(fn, tests, sec, start, slopes, grid[i], floor[i], roots, tangents, lost,
-                                   last_speed, last_roots, first)
-            folded[i] = lost[0] or lost[1]
+                                   last_speed, last_roots, folds, first)
             if math.isfinite(coarse):
                 a, b = max(best - 1, first), min(best + 1, count - 1)
                 top = min(grid[i, b], last_speed[0])
                 for j in range(points):
                     fine[j] = grid[i, a] + (top - grid[i, a]) * fine_t[j]
                 refined, fine_best = _follow(fn, tests, sec, roots[a], tangents[a], fine, floor[i], fine_roots,
-                                             fine_tangents, lost, last_speed, last_roots, 0)
-                folded[i] = folded[i] or lost[0] or lost[1]
+                                             fine_tangents, lost, last_speed, last_roots, fine_folds, 0)
                 if math.isfinite(refined):
                     closest, a = _hermite(fine, fine_roots, fine_tangents, fine_best, 0, samples, basis)
                     end[0], end[1] = fine[a], closest
                     final, _ = _follow(fn, tests, sec, fine_roots[a], fine_tangents[a], end, floor[i], end_roots,
-                                       end_tangents, lost, last_speed, last_roots, 0)
-                    folded[i] = folded[i] or lost[0] or lost[1]
+                                       end_tangents, lost, last_speed, last_roots, end_folds, 0)
                     refined = _fmin(refined, final)
                 coarse = _fmin(coarse, refined)
             separation[i] = coarse
@@ -410,7 +514,8 @@ def _tests() -> np.ndarray:
     """The tests' constants, read from their modules at each call: an argument of the kernel, not compiled
     into it, because numba's cache of this module would not see a change of another module's constant."""
     return np.array([pk_batch.NEWTON_LIMIT, pk_batch.STOP, pk_continuation.CONTRACTION, pk_continuation.CAPTURE,
-                     pk_batch.COINCIDENT], float)
+                     pk_batch.COINCIDENT, pk_fold.CONTRACTION, pk_fold.ARC_LENGTH, pk_fold.MAX_STEP,
+                     pk_fold.MAX_STEPS, pk_fold.FIRST_STEP, pk_fold.STEP_FLOOR], float)
 
 
 _state = {"loaded": False}
@@ -428,15 +533,14 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
     roots = np.full((n, count, 2), complex(np.nan, np.nan))
     tangents = roots.copy()
     lost = np.zeros((n, 2), bool)
+    folds = np.zeros((n, count), bool)
     last_speed = speeds[:, 0].copy()
     last_roots = np.array(start, complex, copy=True).reshape(n, 2)
     _track_all(ADDRESSES, _tests(), _pack(sections), np.ascontiguousarray(start, complex),
                np.ascontiguousarray(slopes, complex), speeds, np.ascontiguousarray(floor, float),
-               roots, tangents, lost, last_speed, last_roots)
+               roots, tangents, lost, last_speed, last_roots, folds)
     _state["loaded"] = True
-    # The compiled tracking ends a branch at a fold (search's ``folded``): it continues none past one.
-    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=last_speed, last_roots=last_roots,
-                   folds=np.zeros(roots.shape[:2], bool))
+    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=last_speed, last_roots=last_roots, folds=folds)
 
 
 def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t, floor) -> np.ndarray:
@@ -445,19 +549,16 @@ def search(sections: SectionArrays, still_air, rest, grid, first: int, fine_t, f
     (:func:`~wingflutter.numerics.harmonic_batch.rest_roots`), tracked over ``grid`` (N, S) with the smallest
     steps ``floor`` (N,) and their separation taken from column ``first`` on, then over the speeds ``fine_t``
     (fractions of the span between the grid minimum's neighbours), then at the Hermite interpolants' closest
-    approach: the separation (N,) [-], and where a branch was lost at a fold on the way (N,) bool (the
-    compiled tracking ends a branch there; the numpy tracking continues it past the fold where it can,
-    :mod:`wingflutter.numerics.pk_batch`). Needs :data:`AVAILABLE`."""
+    approach: the separation (N,) [-]. Needs :data:`AVAILABLE`."""
     grid = np.ascontiguousarray(grid, float)
     n = grid.shape[0]
     separation = np.empty(n)
-    folded = np.zeros(n, bool)
     _search_all(ADDRESSES, _tests(), _pack(sections), np.ascontiguousarray(still_air, complex),
                 np.ascontiguousarray(rest, float), grid, np.ascontiguousarray(floor, float), first,
                 np.ascontiguousarray(fine_t, float), pk_batch._HERMITE_T, np.ascontiguousarray(pk_batch._HERMITE_BASIS),
-                separation, folded)
+                separation)
     _state["loaded"] = True
-    return separation, folded
+    return separation
 
 
 __all__ = ["AVAILABLE", "loaded", "search", "track_roots"]

@@ -108,6 +108,53 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
     -------
     Tracked
     """
+    tracked, failed_at, kept = _follow(sections, start, slopes, speeds, floor)
+    rows = np.flatnonzero(tracked.lost.any(axis=1))
+    # Branches that failed at the smallest step have located a fold of their fixed point: they
+    # continue past it on the upper branch of an S where there is one (numerics.pk_fold), as the p-k
+    # continuation's do, and are lost only where there is none. All designs' folds are searched in one
+    # call, and the designs found tracked on from there in one call, until none is found.
+    while rows.size:
+        new, new_slopes, found = _past_fold(sections, rows, tracked.last_speed[rows], tracked.last_roots[rows],
+                                            failed_at[rows], kept[rows], ~tracked.lost[rows])
+        rows, new, new_slopes = rows[found], new[found], new_slopes[found]
+        if rows.size == 0:
+            break
+        rows = _resume(sections, tracked, failed_at, kept, speeds, floor, rows, new, new_slopes)
+    return tracked
+
+
+def _resume(sections, tracked: Tracked, failed_at, kept, speeds, floor, rows, start, slopes):
+    """Continue the designs ``rows`` from their roots ``start`` (R, 2) and tangents past a fold at
+    ``failed_at`` over the rest of their speeds, written into ``tracked`` (in place); returns the
+    designs lost again. Designs with the same grid columns left are continued in one call, from
+    the speed past the fold to those columns (as the compiled tracking continues each design)."""
+    count = speeds.shape[1]
+    # The first grid column at or past the fold.
+    column = np.count_nonzero(speeds[rows] < failed_at[rows, None], axis=1)
+    again = []
+    for first in np.unique(column):
+        at = np.flatnonzero(column == first)
+        r = rows[at]
+        if first < count:
+            tracked.folds[r, first] = True
+        grid = np.hstack([failed_at[r, None], speeds[r, first:]])
+        part, part_failed, part_kept = _follow(sections.take(r), start[at], slopes[at], grid, floor[r])
+        tracked.roots[r, first:] = part.roots[:, 1:]
+        tracked.slopes[r, first:] = part.slopes[:, 1:]
+        tracked.lost[r] = part.lost
+        tracked.last_speed[r] = part.last_speed
+        tracked.last_roots[r] = part.last_roots
+        failed_at[r] = part_failed
+        kept[r] = part_kept
+        again.append(r[part.lost.any(axis=1)])
+    return np.concatenate(again)
+
+
+def _follow(sections: SectionArrays, start, slopes, speeds, floor):
+    """:func:`track_roots` without the continuation past folds: the :class:`Tracked` result, and, for the
+    designs lost, the speed [m/s] where their step failed at the smallest step and the roots (N, 2) there
+    of the branches that did not fail (NaN elsewhere)."""
     n, count = speeds.shape
     roots = np.full((n, count, 2), complex(np.nan, np.nan))
     roots[:, 0] = start
@@ -115,6 +162,8 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
     tangents[:, 0] = slopes
     lost = np.zeros((n, 2), bool)
     folds = np.zeros((n, count), bool)
+    failed_at = np.full(n, np.nan)
+    good_roots = np.full((n, 2), complex(np.nan, np.nan))
     p, dp = np.asarray(start, complex).copy(), np.asarray(slopes, complex).copy()
     curvature = np.zeros_like(p)
     cubic = np.zeros_like(p)
@@ -139,17 +188,6 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
         ok &= _square(q - pred) <= gap
         ok &= (_square(q[:, 0] - q[:, 1]) > COINCIDENT * COINCIDENT * np.max(_square(q), axis=1))[:, None]
         good = ok.all(axis=1)
-        # A step that fails at the smallest step has located a fold of a branch's fixed point: the
-        # branch continues past it on the upper branch of an S where there is one (numerics.pk_fold),
-        # as the p-k continuation's does, and is lost only where there is none.
-        at_floor = np.flatnonzero(~good & (0.5 * h[:, 0] < floor[rows]))
-        fresh = np.zeros(rows.size, bool)
-        if at_floor.size:
-            jumped = _past_fold(sections, rows[at_floor], u[rows[at_floor]], p[rows[at_floor]], u1[at_floor],
-                                q[at_floor], ok[at_floor])
-            q[at_floor], dq[at_floor] = jumped[0], jumped[1]
-            fresh[at_floor] = jumped[2]
-            good |= fresh
         g, hg = rows[good], h[good]
         with np.errstate(divide="ignore", invalid="ignore"):
             # The cubic through the last two roots and their tangents (p(u + t) = p + dp t +
@@ -157,11 +195,9 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
             # order in the step, which saves a Newton iteration on a fifth of the corrections.
             a_ = (p[g] - q[good] + hg * dq[good]) / hg**2
             b_ = (dp[g] - dq[good]) / hg
-            # Past a fold the branch is another: its prediction starts again from the tangent.
-            curvature[g] = np.where((hg > 0.0) & ~fresh[good][:, None], 3.0 * a_ + b_, 0.0)
-            cubic[g] = np.where((hg > 0.0) & ~fresh[good][:, None], (2.0 * a_ + b_) / hg, 0.0)
+            curvature[g] = np.where(hg > 0.0, 3.0 * a_ + b_, 0.0)
+            cubic[g] = np.where(hg > 0.0, (2.0 * a_ + b_) / hg, 0.0)
         p[g], dp[g], u[g] = q[good], dq[good], u1[good]
-        folds[rows[fresh], column[rows[fresh]]] = True
         bad[g[u1[good] >= bad[g]]] = np.inf
         reached = g[u1[good] >= target[good]]
         roots[reached, column[reached]] = p[reached]
@@ -179,8 +215,10 @@ def track_roots(sections: SectionArrays, start, slopes, speeds, floor) -> Tracke
         step[f] = 0.5 * h[~good, 0]
         gone = step[f] < floor[f]
         lost[f[gone]] = ~ok[~good][gone]
+        failed_at[f[gone]] = u1[~good][gone]
+        good_roots[f[gone]] = q[~good][gone]
         active[f[gone]] = False
-    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=u, last_roots=p, folds=folds)
+    return Tracked(roots=roots, slopes=tangents, lost=lost, last_speed=u, last_roots=p, folds=folds), failed_at, good_roots
 
 
 def _past_fold(sections: SectionArrays, rows, speed, p, target, q, ok):
