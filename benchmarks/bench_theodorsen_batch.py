@@ -20,16 +20,18 @@ Random typical sections in the sweep examples' ranges (mass ratio 5-100, r^2 0.1
 Prints designs per second of each, the ratios, and the number of flutter designs whose mechanism
 the batch leaves to the per-design analysis. Target: end to end >= 100,000 designs/s.
 
-Measured in one run (100,000 designs, the shared 2-core machine, load about 2 from other jobs):
-end to end on two processes 115,989 designs/s wall, the batch alone 115,871 in the same rounds:
-the batch decides the mechanism of all 77,864 designs that flutter (15,752 hard, 62,112 soft),
-none is left to the per-design classifier. One process: 60,033 designs/s wall, 60,002 processor
-time with the compiled search, 13,567 with the numpy tracking (4.4x; labels equal, separations
-within 1.3e-12), the boundary alone 206,969; U_F within 1.0e-13 of per-design p-k and k. The
-tracking costs ~68 evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton
-iterations per root and step, and the bisection of the folds of ~3 % of the designs down to the
-p-k continuation's smallest step), ~160 ns each compiled (C(k) ~70 ns of it), ~11 us per design
-beside the boundary's ~5 us.
+Measured in one run (100,000 designs, the shared 2-core machine, load about 3 from other jobs):
+end to end on two processes 110,577 designs/s wall, the batch alone 110,340 in the same rounds:
+the batch decides the mechanism of all 77,864 designs that flutter (15,984 hard, 61,880 soft),
+none is left to the per-design classifier. One process: 53,054 designs/s wall, 53,713 processor
+time with the compiled search, 8,190 with the numpy tracking (6.6x; labels equal, separations
+within 1.3e-12), the boundary alone 225,363; U_F within 1.0e-13 of per-design p-k and k. Where a
+branch's fixed point folds (~3 % of the flutter designs) the step is bisected down to the p-k
+continuation's smallest step and the root curve followed past the fold by pseudo-arclength
+(numerics.pk_fold), compiled as well; on the designs whose fixed points form an S the branch
+goes on on the upper branch, as per design. Before that continuation (the same run's machine,
+an earlier measurement): 115,989 end to end, the S designs' labels those of a branch ended at
+the fold.
 
 Run: ``python benchmarks/bench_theodorsen_batch.py [--designs N] [--loop M] [--repeat R]``
 (defaults 200,000, 8 and 3: about two minutes).

@@ -32,9 +32,11 @@ approach of the frequencies' Hermite interpolants there. The roots are followed 
 continuation's own rule (:mod:`~wingflutter.numerics.pk_batch`): where a heavily damped root
 ceases to exist below U_F (its fixed point meets another and vanishes: a fold, on about 3 % of
 the flutter designs of the benchmark's ranges), the step that fails is bisected down to that
-continuation's smallest step, never stepped over, and the branch is lost there as the p-k method
-turns it aperiodic; the minimum is then over the speeds where both branches oscillate, as the
-rule takes it (:func:`~wingflutter.numerics.pk_batch.closest_separation`). Every design is so
+continuation's smallest step, never stepped over. There the root curve is followed through the
+fold (:mod:`wingflutter.numerics.pk_fold`): where the fixed points form an S the branch continues
+on its upper branch, as the per-design continuation's does; elsewhere it is lost there as the p-k
+method turns it aperiodic, and the minimum is over the speeds where both branches oscillate, as
+the rule takes it (:func:`~wingflutter.numerics.pk_batch.closest_separation`). Every design is so
 decided in the batch; only one without two oscillatory roots at rest would be
 ``mechanism_ambiguous``, its label left to the per-design analysis
 (:mod:`wingflutter.campaign.section_batch`), as in the Jones / Peters batch. Near a fold the
@@ -51,11 +53,12 @@ and separations up to round-off. By default the compiled loop runs where it pays
 in the process: batches of :data:`FUSED_MIN_DESIGNS` designs or more, and any batch once it is
 loaded (:func:`prepare_kernel`, which the sweep runner calls before its workers fork). On the
 benchmark's 100,000 random designs (``benchmarks/bench_theodorsen_batch.py``, one process,
-processor time, a shared loaded machine) the batch with the classification runs at 60,000
-designs/s compiled against 13,600 with numpy (the boundary alone: 207,000), and at 116,000
-designs/s end to end on two processes, none left to the per-design classifier: the tracking's ~68
-evaluations of det F per flutter design (24 steps of two roots, ~1.3 Newton iterations each, and
-the bisection of the folds of ~3 % of them) dominate, at ~160 ns each compiled (C(k) ~70 ns of it).
+processor time, a shared loaded machine) the batch with the classification runs at 53,700
+designs/s compiled against 8,200 with numpy (the boundary alone: 225,000), and at 110,600
+designs/s end to end on two processes, none left to the per-design classifier: the tracking's
+evaluations of det F (24 steps of two roots, ~1.3 Newton iterations each, the bisection of the
+folds of ~3 % of the flutter designs and the arclength search past each) dominate, at ~160 ns
+each compiled (C(k) ~70 ns of it).
 
 Designs are solved in blocks of :data:`BLOCK`; no Python loop runs over designs outside the
 compiled kernel.

@@ -20,13 +20,18 @@ stops contracting, leaves omega > 0, or lands farther from its prediction than
 prediction (the p-k continuation's capture test: the two branches may have been swapped), or
 where the two corrected roots coincide. A failed step is halved, as the p-k continuation does,
 and doubles again after each success up to the grid's step, but never beyond the nearest speed
-where a step failed before that speed is reached (the p-k continuation's bisection); a design whose step falls below the
-p-k continuation's smallest step (:data:`~wingflutter.numerics.pk_continuation.STEP_FLOOR` of the
-envelope) is **lost** there, by the p-k continuation's own rule: the branch that failed has no
-oscillatory root beyond (it meets another fixed point of k and vanishes, or its frequency reaches
-zero), and the p-k method continues it as an aperiodic root. :func:`closest_separation` therefore
-takes the separation over the speeds where both branches were found, as the hard / soft rule
-(:mod:`wingflutter.flutter.classify`) takes it over the speeds where both oscillate.
+where a step failed before that speed is reached (the p-k continuation's bisection). Where the
+step falls below the p-k continuation's smallest step
+(:data:`~wingflutter.numerics.pk_continuation.STEP_FLOOR` of the envelope), the p-k continuation's
+own rule applies: the branch that failed has met another fixed point of k and vanished (a fold),
+or its frequency has reached zero. Its root curve is followed through the fold
+(:func:`~wingflutter.numerics.pk_fold.past_fold` on det F); where it comes back past that speed, on
+the upper branch of an S of fixed points, the branch continues there (:attr:`Tracked.folds` marks
+the step, over which its frequency is not continuous). Otherwise the design is **lost** there: the
+branch has no oscillatory root beyond, and the p-k method continues it as an aperiodic root.
+:func:`closest_separation` therefore takes the separation over the speeds where both branches
+were found, as the hard / soft rule (:mod:`wingflutter.flutter.classify`) takes it over the speeds
+where both oscillate.
 """
 
 from __future__ import annotations
