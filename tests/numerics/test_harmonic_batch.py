@@ -433,3 +433,29 @@ def test_the_batched_tracking_ends_a_root_where_the_per_design_continuation_does
         tracked = track_roots(arrays, start, slopes, np.array([[rest[0], 25.0, 50.0, 75.0, 100.0, 125.0, 150.0]]), floor)
         np.testing.assert_array_equal(tracked.lost[0], steps[ends].state != pk_continuation.OSCILLATORY)
         assert steps[ends - 1].speed - floor[0] <= tracked.last_speed[0] <= steps[ends].speed
+
+
+# Random designs of benchmarks/check_batch_agreement.py (seed 1000) on which the batch's label once
+# differed from per-design p-k: 80 and 385, whose fixed points form an S (the branch past the fold
+# is another, and its frequency's sign change over the fold step was read as a crossing); 323, whose
+# pitch root falls steeply through the plunge frequency before it turns aperiodic; 859, whose two
+# modes coalesce through a fold (per-design p-k lost both and found no flutter).
+S_FOLD_DESIGNS = {
+    80: dict(mass_per_span=343.0543735490334, pitch_inertia=79.92779734297031, elastic_axis=0.0955238444368055,
+             cg_offset=0.19205167436773074, plunge_stiffness=40875.14737204882, pitch_stiffness=199819.49335742576),
+    323: dict(mass_per_span=149.73950310641942, pitch_inertia=51.18870850192073, elastic_axis=0.18941573517081034,
+              cg_offset=0.37376390269957405, plunge_stiffness=33545.853458611564, pitch_stiffness=127971.77125480182),
+    385: dict(mass_per_span=124.95918926893413, pitch_inertia=34.018571428891995, elastic_axis=-0.16812047140450948,
+              cg_offset=0.3709455213123319, plunge_stiffness=23125.4405007083, pitch_stiffness=85046.42857222998),
+    859: dict(mass_per_span=300.1082779138473, pitch_inertia=158.68398943745, elastic_axis=-0.4966183084001085,
+              cg_offset=0.3417039594643303, plunge_stiffness=298037.3083346277, pitch_stiffness=396709.973593625),
+}
+
+
+@pytest.mark.parametrize("design", sorted(S_FOLD_DESIGNS))
+def test_the_batch_labels_designs_past_a_fold_as_per_design_p_k(design):
+    fields = dict(semichord=1.0, **S_FOLD_DESIGNS[design])
+    per_design = analyze(TypicalSection(**fields), aero=Theodorsen(), method=PK(), flow=Flow(density=1.225))
+    batch = solve_theodorsen_batch(**fields, density=1.225, speed_max=250.0, kernel="numpy")
+    assert batch.flutter_speed[0] == pytest.approx(per_design.flutter_speed, rel=1e-9)
+    assert MECHANISMS[batch.mechanism[0]] == per_design.mechanism
