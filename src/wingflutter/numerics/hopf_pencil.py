@@ -124,20 +124,20 @@ def solved(matrix, rhs):
     ``hopf_window`` (eps / rcond against the window). The bound :math:`\\|B\\| / (\\|A\\| \\|X\\|)` of the right-hand sides
     alone overestimates it by up to 11,000 times for Peters sections with 10 inflow states (7e-13
     taken for 8e-9), which then pass for well conditioned. A matrix singular to the last bit gets
-    NaN and 0 (:func:`_regular_solve`).
+    NaN and 0 (:func:`regular_solve`).
     """
     count, m = matrix.shape[0], matrix.shape[-1]
     start = np.broadcast_to(np.full((m, 1), 1.0 / m), (count, m, 1))
     both = np.concatenate([rhs, start], axis=-1)
-    x = _regular_solve(matrix, both)
-    z = _regular_solve(np.swapaxes(matrix, -1, -2), _signs(x[:, :, -1:]))
+    x = regular_solve(matrix, both)
+    z = regular_solve(np.swapaxes(matrix, -1, -2), _signs(x[:, :, -1:]))
     inverse_norm = np.maximum(np.sum(np.abs(x[:, :, -1]), axis=-1), np.max(np.abs(z[:, :, 0]), axis=-1))
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         rcond = 1.0 / (_one_norm(matrix) * inverse_norm)
     return x[:, :, :-1], np.where(np.isfinite(rcond), rcond, 0.0)
 
 
-def _regular_solve(matrix, rhs):
+def regular_solve(matrix, rhs):
     """matrix^-1 rhs (D, m, k), NaN for the matrices singular to the last bit (a zero pivot, which
     makes numpy refuse the whole stack; found by the sign of the determinant, from the same LU)."""
     try:

@@ -84,7 +84,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from wingflutter.core.sweep import shown_pair
-from wingflutter.core.tolerances import DEFAULT_TOLERANCES, Tolerances, eigenvalue_scale
+from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
+from wingflutter.numerics.hopf_pencil import regular_solve
 from wingflutter.numerics.continuation import (ACCEPT, CONVERGENCE, DOUBLE_ROOT, ROUND_OFF_STEP, decide, eigenvalue_slopes,
                                                root_gaps)
 
@@ -110,6 +111,12 @@ HALVINGS = 4
 # than NEWTON_STEPS means the prediction is outside the root's basin, and eigvals decide instead.
 NEWTON_STEPS = 8
 NEWTON_TOLERANCE = 1e-13
+# The roots of the deflated lag block (:func:`_spectrum_near`) carry the round-off eps kappa(T) |A(U)| of the
+# similarity T that deflates the structural pair. At kappa(T) <= 2**20 that is below 2**-32 |A(U)|, 4,096
+# times below the ``real_root`` threshold at which a root counts as oscillatory and far below the gaps the
+# acceptance compares misses with, so that spectrum decides every step as that of ``eigvals`` does; a pair
+# worse conditioned (two roots nearly one, a root nearly real) is left to ``eigvals`` of A(U).
+DEFLATION_CONDITION = 2.0**20
 
 
 @dataclass(frozen=True)
@@ -171,10 +178,9 @@ def structural_separation(a0, a1, a2, rest_values, rest_slopes, lo, hi, *, floor
             for _ in range(MAX_DOUBLINGS + 1):
                 if not idx.size:
                     break
-                sys = (a0[idx], a1[idx], a2[idx])
                 grid = _grid(lo[idx], hi[idx], rest_steps, steps)
-                roots, outside, bound, ok = _track(*sys, rest_values[idx], start[idx], start_slope[idx],
-                                                             grid, tolerances)
+                roots, outside, bound, ok = _track(_subset(system, idx), rest_values[idx], start[idx],
+                                                   start_slope[idx], grid, tolerances)
                 tracked = np.flatnonzero(ok)
                 first = rest_steps
                 below[idx[tracked]] = np.min(bound[tracked, first:], axis=1)
@@ -219,11 +225,13 @@ def _eigenvalues(a0, a1, a2, u):
 @dataclass(frozen=True)
 class _Pair:
     """The two structural roots (K, 2) at one speed of K designs, the distance of each to the nearest
-    other root (K, 2) and their distance to each other (K,)."""
+    other root (K, 2) and their distance to each other (K,); ``exact`` (K,): whether those distances are
+    exact (from the whole spectrum) or lower bounds (:func:`_pair_near`)."""
 
     roots: np.ndarray
     outside: np.ndarray
     apart: np.ndarray
+    exact: np.ndarray | None = None
 
 
 def _pair_of(values, j):
@@ -233,7 +241,7 @@ def _pair_of(values, j):
     distance = np.abs(values[:, None, :] - roots[:, :, None])
     for m in range(2):
         distance[rows, :, j[:, m]] = np.inf
-    return _Pair(roots, np.min(distance, axis=-1), np.abs(roots[:, 0] - roots[:, 1]))
+    return _Pair(roots, np.min(distance, axis=-1), np.abs(roots[:, 0] - roots[:, 1]), np.ones(roots.shape[0], bool))
 
 
 def _matched(values, prediction, previous: _Pair):
@@ -259,17 +267,13 @@ def _matched(values, prediction, previous: _Pair):
     return pair, upper & np.all(miss < ACCEPT * np.minimum(pair.outside, previous.outside), axis=-1)
 
 
-def _track(a0, a1, a2, rest_values, start, start_slope, grid, tolerances: Tolerances):
+def _track(system, rest_values, start, start_slope, grid, tolerances: Tolerances):
     """The structural roots (D, N, 2) on ``grid`` (D, N) from rest (NaN from the speed where one of them
     has gone real; the other alone from there), their distances to the other roots (D, N, 2), the lower
     bound of s where a mode has gone real (D, N; inf elsewhere) and whether every step is decided (D,)
     (module docstring, step 3)."""
     count, points = grid.shape
-    values = np.empty((count, points, rest_values.shape[-1]), dtype=complex)
-    values[:, 0] = rest_values
-    if points > 1:
-        values[:, 1:] = _eigenvalues(a0, a1, a2, grid[:, 1:])
-    pairs = np.sum(values.imag > tolerances.real_root * eigenvalue_scale(values), axis=-1)
+    known_values = rest_values.astype(complex)
     roots = np.full((count, points, 2), np.nan, dtype=complex)
     outside = np.full(roots.shape, np.nan)
     bound = np.full((count, points), np.inf)
@@ -289,26 +293,93 @@ def _track(a0, a1, a2, rest_values, start, start_slope, grid, tolerances: Tolera
                 slope = (roots[:, k - 1] - roots[:, k - 2]) / (grid[:, k - 1] - grid[:, k - 2])[:, None]
         with np.errstate(invalid="ignore", over="ignore"):
             prediction = roots[:, k - 1] + h * slope
-        matched, set_ok = _matched(values[:, k], np.where(alive[:, None], prediction, 0.0), pair)
+        matched, set_ok, values = _step(system, grid[:, k], prediction, pair, grid[:, k - 1], known_values, alive,
+                                        tolerances)
         # A rejected step with one oscillatory pair fewer at its end: the pair of the mode nearer the real
         # axis has met it (an exceptional point, where no prediction is accurate), if the other mode's
         # match is accepted on its own. s is infinite from there; the other mode is continued alone.
-        gone = alive & ~set_ok & (pairs[:, k] == pairs[:, k - 1] - 1)
+        # (A rejected step has the spectrum at its end; that at its start is found again where not known.)
+        unknown = np.flatnonzero(~set_ok & np.isnan(known_values[:, 0]))
+        if unknown.size:
+            known_values[unknown] = _eigenvalues(*(x[unknown] for x in system[:3]), grid[unknown, k - 1, None])[:, 0]
+        gone = np.zeros(count, dtype=bool)
+        rejected = np.flatnonzero(~set_ok)
+        gone[rejected] = alive[rejected] & (_pairs(values[rejected], tolerances)
+                                            == _pairs(known_values[rejected], tolerances) - 1)
+        known_values = values
         keep = np.where(gone, np.argmax(np.abs(roots[:, k - 1].imag), axis=-1), keep)
         dead = ~alive | gone
         if dead.any():
             previous_gap = np.where(alive, np.min(np.stack([pair.outside[rows, keep], pair.apart]), axis=0),
                                     survivor_gap)
-            root, survivor_gap[dead], single_ok = _single(values[dead, k], prediction[dead, keep[dead]],
+            root, survivor_gap[dead], single_ok = _single(values[dead], prediction[dead, keep[dead]],
                                                           previous_gap[dead])
             ok[dead] &= single_ok
             roots[dead, k, keep[dead]] = root
-            bound[dead, k] = _closest_to(values[dead, k], root, tolerances)
+            bound[dead, k] = _closest_to(values[dead], root, tolerances)
         ok &= set_ok | dead
         alive &= ~gone
         roots[alive, k], outside[alive, k] = matched.roots[alive], matched.outside[alive]
         pair = matched
     return roots, outside, bound, ok
+
+
+def _pairs(values, tolerances: Tolerances):
+    """The number of oscillatory pairs (upper roots above ``real_root``) of each row of ``values`` (K, n)."""
+    return np.sum(values.imag > tolerances.real_root * eigenvalue_scale(values), axis=-1)
+
+
+def _exact_outside(system, u, roots):
+    """The whole spectrum (K, n) of A(u) at speeds u (K,) [m/s] and the distance (K, 2) [1/s] of the roots of
+    each row nearest ``roots`` (K, 2) to every other root outside that pair (``eigvals``)."""
+    values = _eigenvalues(*(x for x in system[:3]), u[:, None])[:, 0]
+    j = np.argmin(np.abs(values[:, None, :] - roots[:, :, None]), axis=-1)
+    return values, _pair_of(values, j).outside
+
+
+def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, tolerances: Tolerances):
+    """The structural pair at speeds u (K,) [m/s] matched to its ``prediction`` (K, 2), whether the set is
+    accepted, and the whole spectrum (K, n) where it was needed (NaN rows elsewhere): module docstring, step 3.
+    ``start_u`` (K,) [m/s] and ``start_values`` (K, n) are the step's start and its spectrum where known (NaN
+    rows elsewhere, filled in here where needed).
+
+    Where both modes are ``alive``, the pair from Newton's method and the lower bounds of its gaps
+    (:func:`_pair_near`) decide a step when each root misses its prediction by less than ACCEPT times its
+    bounded distance to every root outside the pair, at both ends of the step, and to the other root of
+    the pair: then each prediction's nearest root is its own, by more than three times its miss, so that
+    the matching on the whole spectrum (:func:`_matched`) picks the same two and, its gaps being at least
+    the bounds, accepts them. Every other step is matched on the whole spectrum (``eigvals``) with the
+    exact gaps at its start (``previous.exact``: found again where they were bounds).
+    """
+    count, n = u.size, system[0].shape[-1]
+    roots = np.full((count, 2), np.nan + 0j)
+    outside = np.full((count, 2), np.nan)
+    clear = np.zeros(count, dtype=bool)
+    exact = np.zeros(count, dtype=bool)
+    near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1))
+    if near.size:
+        got, gap, found = _pair_near(_subset(system, near), u[near], prediction[near], tolerances)
+        with np.errstate(invalid="ignore"):
+            miss = np.abs(got - prediction[near])
+            apart = np.abs(got[:, 0] - got[:, 1])[:, None]
+            clear[near] = found & np.all(miss < ACCEPT * np.minimum(np.minimum(gap, previous.outside[near]), apart),
+                                         axis=-1)
+        roots[near], outside[near] = got, gap
+    values = np.full((count, n), np.nan + 0j)
+    rest = np.flatnonzero(~clear)
+    if rest.size:
+        values[rest] = _eigenvalues(*(x[rest] for x in system[:3]), u[rest, None])[:, 0]
+        start_gap = previous.outside[rest].copy()
+        again = np.flatnonzero(~previous.exact[rest] & alive[rest])
+        if again.size:
+            start_values[rest[again]], start_gap[again] = _exact_outside(_subset(system, rest[again]),
+                                                                         start_u[rest[again]], previous.roots[rest[again]])
+        sub = _Pair(None, start_gap, previous.apart[rest])
+        matched, matched_ok = _matched(values[rest], np.where(alive[rest, None], prediction[rest], 0.0), sub)
+        roots[rest], outside[rest] = matched.roots, matched.outside
+        exact[rest] = True
+        clear[rest] = matched_ok
+    return _Pair(roots, outside, np.abs(roots[:, 0] - roots[:, 1]), exact), clear, values
 
 
 def _single(values, prediction, previous_gap):
@@ -517,25 +588,28 @@ def _newton_roots(system, u, guess):
     without its decomposition), a root that does not converge within :data:`NEWTON_STEPS` steps to
     ``NEWTON_TOLERANCE`` relative, or a non-finite iterate, is not converged.
     """
-    a0, a1, a2, lam, vec, inv = system
-    count = a0.shape[0]
-    if lam is None:
+    count = system[0].shape[0]
+    if system[3] is None:
         return np.full((count, 2), np.nan + 0j), np.zeros((count, 2), dtype=bool)
-    n = a0.shape[-1]
-    z = slice(4, n)
-    w = u[:, None, None]
-    at = a0 + w * a1 + (w * w) * a2
-    d, q = slice(2, 4), slice(0, 2)
-    g = at[:, d, z] @ vec                                                     # (K, 2, N)
-    h, j = inv @ at[:, z, q], inv @ at[:, z, d]                               # (K, N, 2)
-    poles = (u[:, None] * lam)[:, None, :]                                    # (K, 1, N)
-    # The residues g_i h_i^T, g_i j_i^T and g_i (h_i + p_i j_i)^T, flattened (K, N, 4).
-    gh = (g.transpose(0, 2, 1)[..., :, None] * h[..., None, :]).reshape(count, -1, 4)
-    gj = (g.transpose(0, 2, 1)[..., :, None] * j[..., None, :]).reshape(count, -1, 4)
-    gd = gh + poles[:, 0, :, None] * gj
-    base = at[:, d, q].reshape(count, 1, 4)                                   # A_dq
-    rate = at[:, d, d].reshape(count, 1, 4)                                   # A_dd
-    eye = np.array([1.0, 0.0, 0.0, 1.0])
+    return _iterated(_lag_terms(system, u), guess)
+
+
+def _determinant(s, terms):
+    """D(s) (K, 2, 4) of :func:`_newton_roots` flattened row-major, at the roots s (K, 2), and 1 / (s - p) (K, 2, N)."""
+    _, poles, gh, gj, _, base, rate, _, _ = terms
+    r = 1.0 / (s[..., None] - poles)
+    xx = s[..., None]
+    return xx * xx * _EYE - xx * rate - base - (r @ gh + xx * (r @ gj)), r
+
+
+_EYE = np.array([1.0, 0.0, 0.0, 1.0])
+
+
+def _iterated(terms, guess):
+    """Newton's method of :func:`_newton_roots` on the determinant's ``terms`` (:func:`_lag_terms`) from ``guess``."""
+    _, poles, gh, gj, gd, base, rate, _, _ = terms
+    count = guess.shape[0]
+    eye = _EYE
     s = guess.astype(complex)
     converged = np.zeros(s.shape, dtype=bool)
     # The rows still iterated and their data; rows whose two roots have converged leave once they are
@@ -564,6 +638,102 @@ def _newton_roots(system, u, guess):
             else:
                 part = (x,) + part[1:]
     return s, converged & np.isfinite(s)
+
+
+def _pair_near(system, u, guess, tolerances: Tolerances):
+    r"""The structural pair (K, 2) of A(u) at speeds u (K,) [m/s] near ``guess`` (K, 2) [1/s], a lower bound of
+    each root's distance to every root of A(u) outside the pair (K, 2) [1/s], and where they were found (K,)
+    (module docstring, step 2).
+
+    The pair is found by Newton's method on the structural determinant (:func:`_iterated`). Its eigenvectors
+    follow in closed form, :math:`x = [q, sq, (sI - UE)^{-1}(A_{zq} + sA_{zd})q]` with q the null vector of
+    the 2 x 2 D(s), and span with their conjugates a real invariant subspace W = [W_1; W_2] (4 + N rows):
+    the similarity :math:`T = [[W_1, 0], [W_2, I]]` makes :math:`T^{-1}A T` block upper triangular, its
+    lower block :math:`A_{zz} - W_2 W_1^{-1} A_{xz}` (N x N) holding the other N roots (the lag roots).
+    In the eigenvector basis V of E that block is :math:`U\Lambda - P G`, the lag poles and a rank-two
+    coupling (:math:`G = A_{dz} V`, :math:`P = V^{-1} (W_2 W_1^{-1})_{:,d}`), so Gershgorin's discs of its
+    rows, and those of its columns, each hold every lag root: the distance to the nearer of the two unions'
+    farthest-reaching discs, less the round-off eps kappa(T) |A|_1 of the deflation, bounds the distance to
+    the lag roots from below; the conjugates of the pair are known exactly. Not found where Newton's method
+    does not converge, a root is not oscillatory (``real_root`` of the larger, since a real root is its own
+    conjugate), the two are one (``DOUBLE_ROOT``), or the similarity's condition number exceeds
+    :data:`DEFLATION_CONDITION`.
+    """
+    count = system[0].shape[0]
+    outside = np.full((count, 2), np.nan)
+    found = np.zeros(count, dtype=bool)
+    if system[3] is None:
+        return np.full((count, 2), np.nan + 0j), outside, found
+    terms = _lag_terms(system, u)
+    roots, converged = _iterated(terms, guess)
+    at, h, j, vec, inv = terms[0], terms[7], terms[8], system[4], system[5]
+    n = at.shape[-1]
+    with np.errstate(all="ignore"):
+        dm, r = _determinant(roots, terms)
+        # The null vector of each 2 x 2 D(s) from its larger row: (D01, -D00) or (D11, -D10).
+        first = (np.abs(dm[..., 0]) ** 2 + np.abs(dm[..., 1]) ** 2 >= np.abs(dm[..., 2]) ** 2 + np.abs(dm[..., 3]) ** 2)
+        q = np.where(first[..., None], np.stack([dm[..., 1], -dm[..., 0]], axis=-1),
+                     np.stack([dm[..., 3], -dm[..., 2]], axis=-1))                       # (K, 2, 2)
+        lag = r * (np.einsum("knc,kmc->kmn", h, q) + roots[..., None] * np.einsum("knc,kmc->kmn", j, q))
+        x = np.concatenate([q, roots[..., None] * q, np.einsum("kab,kmb->kma", vec, lag)], axis=-1)
+        w = np.stack([x[:, 0].real, x[:, 0].imag, x[:, 1].real, x[:, 1].imag], axis=-1)  # (K, n, 4)
+        w = w / np.linalg.norm(w, axis=-2, keepdims=True)
+        w1_inv = regular_solve(np.where(np.isfinite(w[:, :4]), w[:, :4], 0.0), np.broadcast_to(np.eye(4), (count, 4, 4)))
+        k = w[:, 4:] @ w1_inv
+        # kappa_1(T) = |T|_1 |T^-1|_1, T^-1 = [[W_1^-1, 0], [-K, I]].
+        kappa = (np.maximum(np.max(np.sum(np.abs(w), axis=-2), axis=-1), 1.0)
+                 * np.maximum(np.max(np.sum(np.abs(w1_inv), axis=-2) + np.sum(np.abs(k), axis=-2), axis=-1), 1.0))
+        # The lag block in V's basis, U Lambda - P G; its resolvent at each root (Woodbury: the 2 x 2 S).
+        p, g = inv @ k[:, :, 2:4], at[:, 2:4, 4:] @ vec                                   # (K, N, 2), (K, 2, N)
+        d = -r                                                                            # 1/(U Lambda - s) (K, 2, N)
+        x_, y_ = d[..., :, None] * p[:, None], g[:, None] * d[..., None, :]             # (K, 2, N, 2), (K, 2, 2, N)
+        s_ = np.eye(2) - y_ @ p[:, None]                                                  # (K, 2, 2, 2)
+        det = s_[..., 0, 0] * s_[..., 1, 1] - s_[..., 0, 1] * s_[..., 1, 0]
+        s_inv = np.stack([np.stack([s_[..., 1, 1], -s_[..., 0, 1]], -1),
+                          np.stack([-s_[..., 1, 0], s_[..., 0, 0]], -1)], -2) / det[..., None, None]
+        resolvent = x_ @ s_inv @ y_
+        diagonal = np.einsum("...ii->...i", resolvent)
+        diagonal += d
+        # Two lower bounds of the distance to the lag roots: 1 / |resolvent|_F <= sigma_min, and Gershgorin's
+        # discs of the rows, and of the columns, of the block (each union holds every lag root).
+        smallest = 1.0 / np.sqrt(np.sum(np.abs(resolvent) ** 2, axis=(-2, -1)))
+        coupling = p @ g
+        centres = terms[1][:, 0, :] - np.diagonal(coupling, axis1=-2, axis2=-1)           # (K, N)
+        size = np.abs(coupling)
+        own = np.diagonal(size, axis1=-2, axis2=-1)
+        radii = np.stack([np.sum(size, axis=-1) - own, np.sum(size, axis=-2) - own])     # (2, K, N)
+        reach = np.abs(roots[None, :, :, None] - centres[None, :, None, :]) - radii[:, :, None, :]
+        round_off = EPS * kappa * np.max(np.sum(np.abs(at), axis=-2), axis=-1)
+        lag_gap = np.maximum(np.maximum(smallest, np.max(np.min(reach, axis=-1), axis=0)) - round_off[:, None], 0.0)
+        mirror = np.abs(roots[:, :, None] - np.conj(roots)[:, None, :])                 # (K, 2, 2)
+        outside = np.minimum(lag_gap, np.min(mirror, axis=-1))
+        scale = np.max(np.abs(roots), axis=-1)
+        found = (np.all(converged, axis=-1) & np.all(roots.imag > tolerances.real_root * scale[:, None], axis=-1)
+                 & (np.abs(roots[:, 0] - roots[:, 1]) > DOUBLE_ROOT * scale) & (kappa <= DEFLATION_CONDITION)
+                 & np.all(np.isfinite(outside), axis=-1))
+    return roots, outside, found
+
+
+def _lag_terms(system, u):
+    """The terms of :func:`_newton_roots`'s determinant at speeds u (K,) [m/s]: A(u) (K, n, n), the lag poles
+    u Lambda (K, 1, N), the residues g h^T, g j^T, g (h + p j)^T (K, N, 4), A_dq and A_dd (K, 1, 4), and
+    h = V^-1 A_zq, j = V^-1 A_zd (K, N, 2)."""
+    a0, a1, a2, lam, vec, inv = system
+    count, n = a0.shape[0], a0.shape[-1]
+    z = slice(4, n)
+    w = u[:, None, None]
+    at = a0 + w * a1 + (w * w) * a2
+    d, q = slice(2, 4), slice(0, 2)
+    g = at[:, d, z] @ vec                                                     # (K, 2, N)
+    h, j = inv @ at[:, z, q], inv @ at[:, z, d]                               # (K, N, 2)
+    poles = (u[:, None] * lam)[:, None, :]                                    # (K, 1, N)
+    # The residues g_i h_i^T, g_i j_i^T and g_i (h_i + p_i j_i)^T, flattened (K, N, 4).
+    gh = (g.transpose(0, 2, 1)[..., :, None] * h[..., None, :]).reshape(count, -1, 4)
+    gj = (g.transpose(0, 2, 1)[..., :, None] * j[..., None, :]).reshape(count, -1, 4)
+    gd = gh + poles[:, 0, :, None] * gj
+    base = at[:, d, q].reshape(count, 1, 4)                                   # A_dq
+    rate = at[:, d, d].reshape(count, 1, 4)                                   # A_dd
+    return at, poles, gh, gj, gd, base, rate, h, j
 
 
 def _quadratic(u, roots, at):
