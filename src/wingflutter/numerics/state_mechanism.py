@@ -85,6 +85,7 @@ import numpy as np
 
 from wingflutter.core.sweep import shown_pair
 from wingflutter.core.tolerances import DEFAULT_TOLERANCES, EPS, Tolerances, eigenvalue_scale
+from wingflutter.numerics import state_mechanism_fused as fused
 from wingflutter.numerics.hopf_pencil import regular_solve
 from wingflutter.numerics.continuation import (ACCEPT, CONVERGENCE, DOUBLE_ROOT, ROUND_OFF_STEP, decide, eigenvalue_slopes,
                                                root_gaps)
@@ -640,7 +641,7 @@ def _iterated(terms, guess):
     return s, converged & np.isfinite(s)
 
 
-def _pair_near(system, u, guess, tolerances: Tolerances):
+def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True):
     r"""The structural pair (K, 2) of A(u) at speeds u (K,) [m/s] near ``guess`` (K, 2) [1/s], a lower bound of
     each root's distance to every root of A(u) outside the pair (K, 2) [1/s], and where they were found (K,)
     (module docstring, step 2).
@@ -657,13 +658,18 @@ def _pair_near(system, u, guess, tolerances: Tolerances):
     the lag roots from below; the conjugates of the pair are known exactly. Not found where Newton's method
     does not converge, a root is not oscillatory (``real_root`` of the larger, since a real root is its own
     conjugate), the two are one (``DOUBLE_ROOT``), or the similarity's condition number exceeds
-    :data:`DEFLATION_CONDITION`.
+    :data:`DEFLATION_CONDITION`. With the ``fast`` extra (and ``compiled``) the same steps run compiled,
+    :func:`wingflutter.numerics.state_mechanism_fused.pair_near`.
     """
     count = system[0].shape[0]
     outside = np.full((count, 2), np.nan)
     found = np.zeros(count, dtype=bool)
     if system[3] is None:
         return np.full((count, 2), np.nan + 0j), outside, found
+    if fused.AVAILABLE and compiled:
+        return fused.pair_near(*system, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE,
+                               real_root=tolerances.real_root, double_root=DOUBLE_ROOT, condition=DEFLATION_CONDITION,
+                               eps=EPS)
     terms = _lag_terms(system, u)
     roots, converged = _iterated(terms, guess)
     at, h, j, vec, inv = terms[0], terms[7], terms[8], system[4], system[5]
