@@ -571,7 +571,7 @@ def _pair_at(system, u, prediction, bracket: _Pair):
     return pair, ok
 
 
-def _newton_roots(system, u, guess):
+def _newton_roots(system, u, guess, compiled: bool = True):
     r"""Roots (K, 2) of the structural determinant of A(u) near ``guess`` (K, 2) [1/s] and whether they converged.
 
     With the state x = [q, qdot, z] (two coordinates q, lag states z) and a lag block
@@ -587,11 +587,15 @@ def _newton_roots(system, u, guess):
     :math:`\sum_i g_i (h_i + s j_i)^T / (s - U\Lambda_i)`, its derivative in closed form (E is
     decomposed once per design, :func:`_lag_form`). A layout without that lag block (``system``
     without its decomposition), a root that does not converge within :data:`NEWTON_STEPS` steps to
-    ``NEWTON_TOLERANCE`` relative, or a non-finite iterate, is not converged.
+    ``NEWTON_TOLERANCE`` relative, or a non-finite iterate, is not converged. With the ``fast`` extra
+    (and ``compiled``) the same iteration runs compiled
+    (:func:`wingflutter.numerics.state_mechanism_fused.newton_roots`).
     """
     count = system[0].shape[0]
     if system[3] is None:
         return np.full((count, 2), np.nan + 0j), np.zeros((count, 2), dtype=bool)
+    if fused.AVAILABLE and compiled:
+        return fused.newton_roots(*system, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE)
     return _iterated(_lag_terms(system, u), guess)
 
 

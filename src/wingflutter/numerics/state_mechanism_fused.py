@@ -42,12 +42,64 @@ def pair_near(a0, a1, a2, lam, vec, inv, u, guess, *, steps: int, tolerance: flo
     roots = np.empty((count, 2), dtype=complex)
     outside = np.empty((count, 2))
     found = np.zeros(count, dtype=np.bool_)
-    _kernel(np.ascontiguousarray(a0), np.ascontiguousarray(a1), np.ascontiguousarray(a2),
-            np.ascontiguousarray(lam, dtype=complex), np.ascontiguousarray(vec, dtype=complex),
-            np.ascontiguousarray(inv, dtype=complex), np.ascontiguousarray(u, dtype=float),
-            np.ascontiguousarray(guess, dtype=complex), steps, tolerance, real_root, double_root, condition, eps,
-            roots, outside, found)
+    _kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), steps, tolerance, real_root, double_root, condition,
+            eps, roots, outside, found)
     return roots, outside, found
+
+
+def newton_roots(a0, a1, a2, lam, vec, inv, u, guess, *, steps: int, tolerance: float):
+    """(roots (K, 2), converged (K, 2)) of :func:`~wingflutter.numerics.state_mechanism._newton_roots`, compiled."""
+    count = a0.shape[0]
+    roots = np.empty((count, 2), dtype=complex)
+    converged = np.zeros((count, 2), dtype=np.bool_)
+    _newton_kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), steps, tolerance, roots, converged)
+    return roots, converged
+
+
+def _contiguous(a0, a1, a2, lam, vec, inv, u, guess):
+    """The kernels' arguments as contiguous arrays of their types."""
+    return tuple(np.ascontiguousarray(x, dtype=dtype) for x, dtype in zip(
+        (a0, a1, a2, lam, vec, inv, u, guess), (float, float, float, complex, complex, complex, float, complex)))
+
+
+def _terms(a0, a1, a2, lam, vec, inv, row, speed, at, g, h, j, poles):
+    """A(u) of design ``row`` into ``at``, g = A_dz V, h = V^-1 A_zq, j = V^-1 A_zd and the lag poles u Lambda."""
+    n = at.shape[0]
+    m = n - 4
+    for a in range(n):
+        for b in range(n):
+            at[a, b] = a0[row, a, b] + speed * a1[row, a, b] + speed * speed * a2[row, a, b]
+    for i in range(m):
+        poles[i] = speed * lam[row, i]
+    for c in range(2):
+        for i in range(m):
+            total = 0j
+            for b in range(m):
+                total += at[2 + c, 4 + b] * vec[row, b, i]
+            g[c, i] = total
+    for i in range(m):
+        for c in range(2):
+            th = 0j
+            tj = 0j
+            for b in range(m):
+                th += inv[row, i, b] * at[4 + b, c]
+                tj += inv[row, i, b] * at[4 + b, 2 + c]
+            h[i, c] = th
+            j[i, c] = tj
+
+
+def _newton_kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, roots, converged):
+    n = a0.shape[1]
+    m = n - 4
+    at = np.empty((n, n))
+    g = np.empty((2, m), dtype=np.complex128)
+    h = np.empty((m, 2), dtype=np.complex128)
+    j = np.empty((m, 2), dtype=np.complex128)
+    poles = np.empty(m, dtype=np.complex128)
+    for row in range(a0.shape[0]):
+        _terms(a0, a1, a2, lam, vec, inv, row, u[row], at, g, h, j, poles)
+        for r in range(2):
+            roots[row, r], converged[row, r] = _newton(at, g, h, j, poles, guess[row, r], steps, tolerance)
 
 
 def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, double_root, condition, eps,
@@ -68,28 +120,12 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
     coupling = np.empty((m, m), dtype=np.complex128)
     lag = np.empty(m, dtype=np.complex128)
     d = np.empty(m, dtype=np.complex128)
+    gd = np.empty((2, m), dtype=np.complex128)
+    radii = np.empty((2, m))
+    centres = np.empty(m, dtype=np.complex128)
+    x = np.empty(n, dtype=np.complex128)
     for row in range(count):
-        speed = u[row]
-        for a in range(n):
-            for b in range(n):
-                at[a, b] = a0[row, a, b] + speed * a1[row, a, b] + speed * speed * a2[row, a, b]
-        for i in range(m):
-            poles[i] = speed * lam[row, i]
-        for c in range(2):
-            for i in range(m):
-                total = 0j
-                for b in range(m):
-                    total += at[2 + c, 4 + b] * vec[row, b, i]
-                g[c, i] = total
-        for i in range(m):
-            for c in range(2):
-                th = 0j
-                tj = 0j
-                for b in range(m):
-                    th += inv[row, i, b] * at[4 + b, c]
-                    tj += inv[row, i, b] * at[4 + b, 2 + c]
-                h[i, c] = th
-                j[i, c] = tj
+        _terms(a0, a1, a2, lam, vec, inv, row, u[row], at, g, h, j, poles)
         ok = True
         for r in range(2):
             s, converged = _newton(at, g, h, j, poles, guess[row, r], steps, tolerance)
@@ -109,7 +145,6 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
                 q0, q1 = dm[1, 1], -dm[1, 0]
             for i in range(m):
                 lag[i] = (h[i, 0] * q0 + h[i, 1] * q1 + s * (j[i, 0] * q0 + j[i, 1] * q1)) / (s - poles[i])
-            x = np.empty(n, dtype=np.complex128)
             x[0], x[1], x[2], x[3] = q0, q1, s * q0, s * q1
             for a in range(m):
                 total = 0j
@@ -164,6 +199,15 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
         for i in range(m):
             for b in range(m):
                 coupling[i, b] = p[i, 0] * g[0, b] + p[i, 1] * g[1, b]
+        # Gershgorin's discs of the rows and of the columns (the same for both roots).
+        for i in range(m):
+            radius_row, radius_col = 0.0, 0.0
+            for b in range(m):
+                if b != i:
+                    radius_row += _modulus(coupling[i, b])
+                    radius_col += _modulus(coupling[b, i])
+            radii[0, i], radii[1, i] = radius_row, radius_col
+            centres[i] = poles[i] - coupling[i, i]
         finite = True
         for r in range(2):
             s = roots[row, r]
@@ -178,33 +222,34 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
                 s11 -= g[1, i] * d[i] * p[i, 1]
             det = s00 * s11 - s01 * s10
             i00, i01, i10, i11 = s11 / det, -s01 / det, -s10 / det, s00 / det
+            for b in range(m):
+                gd[0, b], gd[1, b] = g[0, b] * d[b], g[1, b] * d[b]
             total = 0.0
             for a in range(m):
                 xa0, xa1 = d[a] * p[a, 0], d[a] * p[a, 1]
                 za0, za1 = xa0 * i00 + xa1 * i10, xa0 * i01 + xa1 * i11
                 for b in range(m):
-                    value = za0 * g[0, b] * d[b] + za1 * g[1, b] * d[b]
+                    value = za0 * gd[0, b] + za1 * gd[1, b]
                     if a == b:
                         value += d[a]
-                    total += value.real ** 2 + value.imag ** 2
+                    total += value.real * value.real + value.imag * value.imag
             smallest = 1.0 / np.sqrt(total)
-            # Gershgorin's discs of the rows and of the columns.
             rows_reach, cols_reach = np.inf, np.inf
             for i in range(m):
-                radius_row, radius_col = 0.0, 0.0
-                for b in range(m):
-                    if b != i:
-                        radius_row += abs(coupling[i, b])
-                        radius_col += abs(coupling[b, i])
-                distance = abs(s - (poles[i] - coupling[i, i]))
-                rows_reach = min(rows_reach, distance - radius_row)
-                cols_reach = min(cols_reach, distance - radius_col)
+                distance = _modulus(s - centres[i])
+                rows_reach = min(rows_reach, distance - radii[0, i])
+                cols_reach = min(cols_reach, distance - radii[1, i])
             gap = max(max(smallest, max(rows_reach, cols_reach)) - round_off, 0.0)
             other = roots[row, 1 - r]
-            gap = min(gap, min(abs(s - np.conj(s)), abs(s - np.conj(other))))
+            gap = min(gap, min(2.0 * abs(s.imag), _modulus(s - np.conj(other))))
             outside[row, r] = gap
             finite = finite and np.isfinite(gap)
         found[row] = ok and regular and kappa <= condition and finite
+
+
+def _modulus(z):
+    """|z| as sqrt(re^2 + im^2) (the numpy path's ``abs`` to round-off; no overflow at these magnitudes)."""
+    return np.sqrt(z.real * z.real + z.imag * z.imag)
 
 
 def _newton(at, g, h, j, poles, s, steps, tolerance):
@@ -289,7 +334,10 @@ def _inverse4(a, out):
 
 
 if AVAILABLE:
+    _modulus = _jit(_modulus)
+    _terms = _jit(_terms)
     _newton = _jit(_newton)
+    _newton_kernel = _jit(_newton_kernel)
     _determinant = _jit(_determinant)
     _inverse4 = _jit(_inverse4)
     _kernel = _jit(_kernel)
