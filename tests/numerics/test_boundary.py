@@ -216,3 +216,32 @@ def _branch_growth(system, u, frequency):
     """Re lambda [1/s] of the eigenvalue of A(u) nearest i ``frequency``."""
     lam = np.linalg.eigvals(system.matrix(u))
     return lam[np.argmin(np.abs(lam - 1j * frequency))].real
+
+
+# Design 415 of the benchmark's random sections (benchmarks/bench_state_batch.py, seed 3): a Peters-10
+# section whose ill-conditioned pencil left its first candidate far enough off that the batch's Newton
+# iteration stopped 9e-4 from the crossing (at 8.6794 m/s, sigma = +3.6e-7 1/s).
+FAR_CANDIDATE = TypicalSection(semichord=1.0, mass_per_span=42.93573832601781, pitch_inertia=16.083520463272716,
+                               elastic_axis=-0.33197193728667923, cg_offset=0.22699688535966042,
+                               plunge_stiffness=166461.9682139976, pitch_stiffness=40208.80115818179)
+
+
+def test_a_reshifted_candidate_is_polished_to_its_crossing_in_the_batch():
+    """The root nearest an ill-conditioned pencil's candidate, re-solved alone (inverse and Rayleigh-quotient
+    iteration), lets the batch's Newton iteration reach the crossing: the growth of the branch (eigvals, an
+    independent method) changes sign within 3e-5 of the batch's U_F (measured 5.7e-6 from Brent's root of
+    it, where sigma is smooth to 1e-12 of its 4.5e-8 change over 1e-4)."""
+    from wingflutter.campaign.batch_state import solve_state_batch
+
+    system = Peters(states=10).system(FAR_CANDIDATE, 1.225)
+
+    def sigma(u):
+        lam = np.linalg.eigvals(system.matrix(u))
+        return lam[np.argmin(np.abs(lam - 70.7337j))].real
+
+    fields = ("semichord", "mass_per_span", "pitch_inertia", "elastic_axis", "cg_offset", "plunge_stiffness",
+              "pitch_stiffness")
+    batch = solve_state_batch(Peters(states=10), **{f: np.array([getattr(FAR_CANDIDATE, f)]) for f in fields},
+                              density=np.array([1.225]), speed_min=0.0, speed_max=250.0)
+    speed = batch.flutter_speed[0]
+    assert sigma(speed * (1.0 - 3e-5)) < 0.0 < sigma(speed * (1.0 + 3e-5))

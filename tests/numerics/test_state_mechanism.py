@@ -219,3 +219,74 @@ def test_newton_on_the_structural_determinant_finds_the_eigenvalues_of_the_state
         got, converged = _newton_roots(system, u, want * (1.0 + 1e-4j))
         assert converged.all()
         assert np.max(np.abs(got - want) / np.abs(want)) < 1e-12
+
+
+def _systems_and_pairs(model, count=60, seed=13):
+    """Random systems, speeds up to 3 b omega_alpha, and their structural pairs from eigvals (nearest the in-vacuo
+    modes, perturbed by 1e-4 as a prediction would be), with every root of A(U)."""
+    from wingflutter.numerics.state_mechanism import _lag_form
+    from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
+
+    aero = MODELS[model]
+    sections, densities = random_sections(count, seed=seed)
+    f = {name: np.array([getattr(s, name) for s in sections]) for name in FIELDS}
+    a0, a1, a2 = aero.matrices(mass=section_mass_matrix(f["mass_per_span"], f["pitch_inertia"], f["semichord"],
+                                                        f["cg_offset"]),
+                               stiffness=section_stiffness_matrix(f["plunge_stiffness"], f["pitch_stiffness"]),
+                               semichord=f["semichord"], elastic_axis=f["elastic_axis"], density=densities)
+    system = (a0, a1, a2) + _lag_form(a0, a1, a2)
+    rest = np.linalg.eigvals(a0)
+    rest = np.take_along_axis(rest, np.argsort(rest.imag, axis=1)[:, -2:], axis=1)
+    u = np.linspace(0.05, 3.0, count) * f["semichord"] * np.array([s.pitch_frequency for s in sections])
+    values = np.linalg.eigvals(a0 + u[:, None, None] * a1 + (u * u)[:, None, None] * a2)
+    want = np.take_along_axis(values, np.argmin(np.abs(values[:, None, :] - rest[:, :, None]), axis=-1), axis=1)
+    return system, u, values, want
+
+
+@pytest.mark.parametrize("model", sorted(MODELS))
+@pytest.mark.parametrize("compiled", [False, True])
+def test_the_structural_pair_and_its_gap_bounds_against_the_whole_spectrum(model, compiled):
+    """The pair that Newton's method finds from guesses 1e-4 off, with the deflated lag block's lower bounds of
+    its distances to every other root: against eigvals of A(U) (an independent method), each found root is a
+    root of A(U) to 1e-11, and no bound exceeds the exact distance (to 1e-9 of it); the bounds decide most
+    steps (at least half the exact distance for 80 % of the roots)."""
+    from wingflutter.core.tolerances import DEFAULT_TOLERANCES
+    from wingflutter.numerics import state_mechanism_fused
+    from wingflutter.numerics.state_mechanism import _pair_near
+
+    if compiled and not state_mechanism_fused.AVAILABLE:
+        pytest.skip("the fast extra (numba) is not installed")
+    system, u, values, want = _systems_and_pairs(model)
+    roots, bound, found = _pair_near(system, u, want * (1.0 + 1e-4j), DEFAULT_TOLERANCES, compiled=compiled)
+    assert found.mean() >= 0.9
+    distance = np.abs(values[:, None, :] - roots[:, :, None])
+    rows = np.arange(u.size)
+    nearest = np.argmin(distance, axis=-1)
+    assert np.max((np.min(distance, axis=-1) / np.abs(roots))[found]) < 1e-11
+    for m in range(2):
+        distance[rows, :, nearest[:, m]] = np.inf
+    exact = np.min(distance, axis=-1)
+    assert np.all(bound[found] <= exact[found] * (1.0 + 1e-9))
+    assert np.mean(bound[found] >= 0.5 * exact[found]) >= 0.8
+
+
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_the_compiled_structural_pair_equals_the_numpy_one(model):
+    """The fast extra's kernel (numerics/state_mechanism_fused.py) against the numpy path it transcribes:
+    the same pairs found, roots and bounds equal to round-off (1e-10 relative), and the same Newton roots."""
+    from wingflutter.core.tolerances import DEFAULT_TOLERANCES
+    from wingflutter.numerics import state_mechanism_fused
+    from wingflutter.numerics.state_mechanism import _newton_roots, _pair_near
+
+    if not state_mechanism_fused.AVAILABLE:
+        pytest.skip("the fast extra (numba) is not installed")
+    system, u, _, want = _systems_and_pairs(model)
+    guess = want * (1.0 + 1e-4j)
+    fast, slow = (_pair_near(system, u, guess, DEFAULT_TOLERANCES, compiled=c) for c in (True, False))
+    assert np.array_equal(fast[2], slow[2])
+    both = fast[2]
+    assert np.max(np.abs(fast[0] - slow[0])[both] / np.abs(slow[0][both])) < 1e-10
+    assert np.max(np.abs(fast[1] - slow[1])[both] / slow[1][both]) < 1e-10
+    fast, slow = (_newton_roots(system, u, guess, compiled=c) for c in (True, False))
+    assert np.array_equal(fast[1], slow[1])
+    assert np.max(np.abs(fast[0] - slow[0])[fast[1]] / np.abs(slow[0][fast[1]])) < 1e-10

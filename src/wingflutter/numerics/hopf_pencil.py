@@ -23,8 +23,8 @@ The pencils are balanced first (:func:`balanced_form`, LAPACK's xGEBAL by powers
 similarity that keeps every pair sum) and shifted to :math:`\theta_s = 1/U_b^2` at the balance
 speed :math:`U_b = \sqrt{\|A_0\|/\|A_2\|}`, with the second shift :math:`-\theta_s/2` where the
 first is singular to working precision. Far from that shift an ill-conditioned pencil's roots
-are inaccurate (18 % for a Peters section with 10 inflow states); its candidates are re-solved
-with the shift on each (:func:`_reshifted`).
+are inaccurate (18 % for a Peters section with 10 inflow states); the root nearest each of its
+candidates is re-solved alone, by inverse and Rayleigh-quotient iteration (:func:`_reshifted`).
 """
 
 from __future__ import annotations
@@ -48,10 +48,15 @@ BALANCE_GAIN = 0.95
 # matrix (its Hopf candidates 3e-8 off, 3e-7 after three; the Peters-10 LOW_HOPF section of
 # tests/numerics/test_boundary.py 3e-4; both inside their windows), at a third of the cost.
 DEFLATION_BALANCE_SWEEPS = 1
-# Re-solutions of an ill-conditioned pencil with the shift on each candidate (:func:`_reshifted`), a
-# cap: each divides the error of the Peters-10 section's candidate by 3 to 6 until it moves by less
-# than hopf_window (the fourth moves it by nothing here), then inside the wide window it is polished in.
-RESHIFT_STEPS = 4
+# The re-solution of an ill-conditioned pencil's candidate (:func:`_reshifted`): steps of inverse iteration
+# with the shift on the candidate, which turn the iterate towards the root nearest it (two steps from a
+# uniform start multiply that root's share by the square of its distance ratio to the next root), then
+# Rayleigh-quotient steps, a cap: they converge quadratically, in two to three steps to root_speed.
+INVERSE_STEPS = 2
+RAYLEIGH_STEPS = 6
+# A Rayleigh-quotient step that moves the estimate by at least this fraction of the step before has reached
+# the round-off of an ill-conditioned root (1e-8 relative on Peters-10 sections), where no step improves it.
+STAGNATION = 0.5
 
 
 def balanced_form(b0, b2, a0, a2):
@@ -186,7 +191,7 @@ def hopf_candidates(b0, b2, shift, balance, tolerances: Tolerances):
     """Real positive speeds U [m/s] at which two eigenvalues sum to zero, ascending per design (D, r), NaN-padded.
 
     The candidates of a pencil whose reciprocal condition number is below ``ill_conditioned`` are
-    re-solved with the shift on each (:func:`_reshifted`). Also the relative half-width of the
+    re-solved each at its own shift (:func:`_reshifted`). Also the relative half-width of the
     window about each design's candidates in which their crossings are looked for
     (``hopf_window``, or ``hopf_window_wide`` for such a pencil), and whether the pencil is regular
     (D,): False where it is singular to working precision at both shifts or the stiffness columns
@@ -199,37 +204,56 @@ def hopf_candidates(b0, b2, shift, balance, tolerances: Tolerances):
 
 
 def _reshifted(b0, b2, balance, speeds, refine, tolerances: Tolerances):
-    """The candidates ``speeds`` (D, r) [m/s] of the designs ``refine`` (D,) re-solved with the shift on each.
+    r"""The candidates ``speeds`` (D, r) [m/s] of the designs ``refine`` (D,) re-solved at each candidate.
 
     A root theta of the pencil comes out of the eigenvalues mu with an error of about
     eps / rcond relative to its distance from the shift; far from the balance speed an
     ill-conditioned pencil leaves it off by up to 18 % (a Peters-10 section crossing at 13.66 m/s
-    with its candidate at 16.07 m/s). With the shift on the candidate, the root is the one of
-    largest mu, whose error shrinks with that distance: each re-solution takes the root nearest
-    the candidate, until it moves by less than ``hopf_window`` (relative), at most
-    ``RESHIFT_STEPS`` times. That candidate is 2e-3 off (16.07, 14.54, 13.81, 13.69 m/s), inside
-    the wide window in which it is polished. A re-shift singular to working precision (the
-    candidate a root to the last bits) keeps the candidate. Two candidates may converge on one
-    crossing; their polished points are merged by the caller.
+    with its candidate at 16.07 m/s). Only the root nearest the candidate is wanted there, and it
+    alone is re-solved: :data:`INVERSE_STEPS` steps of inverse iteration with the shift on the
+    candidate, :math:`v \leftarrow (C_0 + \theta_s C_2)^{-1} C_2 v` (the iterate turns towards the
+    eigenvector of the largest mu, the root nearest the shift), then Rayleigh-quotient steps with
+    the shift on the estimate :math:`\theta = \theta_s - 1/\mu`, :math:`\mu = v^T(C_0 + \theta_s
+    C_2)^{-1}C_2 v` (unit v), which converge quadratically, until the estimate moves by less than
+    ``root_speed`` (relative), by no less than :data:`STAGNATION` times its last move (the root's
+    round-off), or after :data:`RAYLEIGH_STEPS`. A shift singular to the last bit is
+    the root to working precision: the estimate stays. An estimate that is not a positive theta
+    keeps the candidate. Two candidates may converge on one crossing; their polished points are
+    merged by the caller.
     """
     rows, ranks = np.nonzero(refine[:, None] & np.isfinite(speeds))
     if not rows.size:
         return speeds
-    current = speeds[rows, ranks]
+    c0, c2 = bialternate_sum(b0[rows]), bialternate_sum(b2[rows])
+    theta = speeds[rows, ranks] ** -2
+    shift = theta.copy()
+    vector = np.full(c0.shape[:-1], c0.shape[-1] ** -0.5)
     active = np.arange(rows.size)
-    for _ in range(RESHIFT_STEPS):
-        theta = current[active] ** -2
-        found, _, regular, used = _pencil_speeds(b0[rows[active]], b2[rows[active]], theta, balance[rows[active]], tolerances)
-        nearest = np.argmin(np.where(np.isfinite(found), np.abs(found - current[active, None]), np.inf), axis=-1)
-        value = found[np.arange(active.size), nearest]
-        keep = regular & (used == theta) & np.isfinite(value)
-        moved = keep & (np.abs(value - current[active]) > tolerances.hopf_window * current[active])
-        current[active[keep]] = value[keep]
-        active = active[moved]
+    last_move = np.full(rows.size, np.inf)
+    for step in range(INVERSE_STEPS + RAYLEIGH_STEPS):
+        x = regular_solve(c0[active] + shift[active, None, None] * c2[active],
+                          c2[active] @ vector[active, :, None])[..., 0]
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            mu = np.einsum("ki,ki->k", vector[active], x)
+            estimate = shift[active] - 1.0 / mu
+            size = np.linalg.norm(x, axis=-1)
+            usable = np.isfinite(estimate) & (estimate > 0.0) & (size > 0.0)
+            move = np.abs(estimate - theta[active])
+            # Still converging: a move above root_speed that is below half the last (quadratic convergence
+            # ends at the round-off of the root, where the moves stop shrinking).
+            moved = (move > tolerances.root_speed * np.abs(estimate)) & (move < STAGNATION * last_move[active])
+        last_move[active] = move
+        theta[active[usable]] = estimate[usable]
+        vector[active[usable]] = x[usable] / size[usable, None]
+        if step + 1 < INVERSE_STEPS:
+            active = active[usable]
+            continue
+        shift[active[usable]] = estimate[usable]
+        active = active[usable & moved]
         if not active.size:
             break
     speeds = speeds.copy()
-    speeds[rows, ranks] = current
+    speeds[rows, ranks] = theta ** -0.5
     speeds = np.sort(speeds, axis=-1)
     return _distinct(speeds, tolerances)
 
