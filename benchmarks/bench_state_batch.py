@@ -71,11 +71,12 @@ from wingflutter.numerics.boundary import exact_boundary  # noqa: E402
 from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix  # noqa: E402
 
 RHO, SEMICHORD, OMEGA_A, SPEED_MAX = 1.225, 1.0, 50.0, 250.0
-MODELS = {"jones": Jones(), "peters 6": Peters(states=6)}
+MODELS = {"jones": Jones(), "peters 6": Peters(states=6), "peters 10": Peters(states=10)}
 # numpy.linalg entry points and the kernel's own helpers, for the breakdown of the batch's time.
 GROUPS = {"solve": "np.linalg.solve", "eig": "np.linalg.eig", "eigvals": "np.linalg.eigvals", "inv": "np.linalg.inv",
           "qr": "np.linalg.qr", "bialternate_sum": "bialternate sums", "_balancing": "diagonal balancing",
-          "matrices": "state-matrix assembly"}
+          "matrices": "state-matrix assembly", "_kernel": "compiled pair and gap bounds (fast extra)",
+          "_newton_kernel": "compiled Newton of the halvings (fast extra)"}
 
 
 def random_designs(n: int, seed: int = 16) -> dict:
@@ -200,13 +201,16 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=20_000)
     parser.add_argument("--few", type=int, default=8, help="designs of the per-design loop (default 8)")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--models", default="jones,peters 6",
+                        help=f"comma-separated, of {', '.join(MODELS)} (default 'jones,peters 6')")
     args = parser.parse_args()
+    models = [name.strip() for name in args.models.split(",")]
     designs = random_designs(args.designs)
     n = designs["semichord"].size
     print(f"{n} random designs; load average before: {os.getloadavg()[0]:.2f} (2 cores)")
     with ProcessPoolExecutor(2) as pool:
-        list(pool.map(solve, [(name, part(designs, slice(0, 64))) for name in MODELS for _ in range(2)]))
-        for name in MODELS:
+        list(pool.map(solve, [(name, part(designs, slice(0, 64))) for name in models for _ in range(2)]))
+        for name in models:
             solve((name, part(designs, slice(0, 64))))
             wall, cpu = single(name, designs, args.repeat)
             pair, pair_cpu = two_workers(name, designs, pool, args.repeat)

@@ -18,16 +18,33 @@ over the designs and no per-design tracker:
    two roots of largest positive frequency (the in-vacuo modes with apparent mass); a design
    without two of them above ``real_root`` is ambiguous. The systems have two structural
    coordinates (the pair is the whole set of reported branches).
-2. **Coarse grid.** The eigenvalues of every design at :data:`COARSE_STEPS` + 1 equally spaced
-   speeds of [lo, hi] (and :data:`REST_STEPS` + 1 of [0, lo] when lo > 0, to carry the branches
-   from rest) come from one ``eigvals`` call over designs x speeds. Each structural root is
-   continued from one speed to the next by nearest-neighbour matching to a prediction: the
-   first-order step from rest with the exact slope d lambda / dU at U = 0, the linear
-   extrapolation of the last two speeds after that (both miss by O(h^2 lambda'')).
+2. **Coarse grid.** Each structural root is continued over :data:`COARSE_STEPS` + 1 equally
+   spaced speeds of [lo, hi] (and :data:`REST_STEPS` + 1 of [0, lo] when lo > 0, to carry the
+   branches from rest) from a prediction: the first-order step from rest with the exact slope
+   d lambda / dU at U = 0, the linear extrapolation of the last two speeds after that (both miss
+   by O(h^2 lambda'')). At each speed the pair is found by Newton's method on the 2 x 2
+   structural determinant with the lag states eliminated from the predictions
+   (:func:`_pair_near`), without the whole spectrum: the acceptance below needs of the other roots
+   only their distances to the pair, and those are bounded from below in closed form. The pair's
+   eigenvectors follow from the determinant's null vectors; the similarity they make deflates the
+   pair and leaves the N lag roots as the eigenvalues of an N x N block, the lag poles
+   :math:`U\Lambda` plus a rank-two coupling in the eigenvector basis of the lag matrix. Two
+   lower bounds of a root's distance to them hold for any matrix: :math:`1/\|(M - s)^{-1}\|_F`
+   (:math:`\sigma_{min}(M - s I)` is at most the distance of s to every eigenvalue of M; the
+   resolvent by Woodbury's identity, one 2 x 2 inverse), and Gershgorin's discs of the block's rows
+   and of its columns; the larger of the two, less the deflation's round-off
+   :math:`\epsilon\kappa(T)\|A\|_1`, is the bound (at least half the exact distance for 80 % of
+   the roots of random sections, median 0.999). A step these bounds do not decide, or whose pair
+   Newton's method does not give, is matched on the whole spectrum (``eigvals``) with the exact
+   distances at both ends, as without the bounds.
 3. **Acceptance**, the rule of :mod:`wingflutter.numerics.continuation`: the two predictions
    are assigned to two distinct upper roots (the optimal assignment), and every match must miss
    its prediction by less than ``ACCEPT`` = 1/4 of its root's distance to every root outside
-   the pair at both ends of the step, so that no other pairing is close. s depends on the pair
+   the pair at both ends of the step, so that no other pairing is close. With the bounds of step
+   2, a step is decided where each miss is below 1/4 of its root's bounded distance at both ends
+   and of its distance to the other root of the pair: then each prediction's nearest root is its
+   own by more than three times its miss, the assignment on the whole spectrum would pick the same
+   two, and its exact distances, at least the bounds, would accept them (:func:`_step`). s depends on the pair
    as a set, so the two structural roots may come close to each other (a near coalescence, or
    a frequency crossing) without making the step ambiguous, and which of them continues which is
    never needed: at a veering of the two a first-order prediction cannot tell an exact crossing
@@ -66,12 +83,14 @@ one narrower than a grid step whose neighbours both lie above the minimum elsewh
 to coalesce, s falls like a square root, no parabola fits, and the minimum is that of the final
 bracket's samples, to a few 1e-3 at such sharp minima (always far below the default tolerance).
 
-**Cost.** 16 coarse speeds of ``eigvals`` of A(U) per design with a flutter speed (the whole
-spectrum: the gaps of the acceptance), and about 10 Newton solves of the halvings and end-step
-midpoints, each a few array operations on 2 x 2 matrices per design; on random sections the
-Newton halvings cut the processor time of this classification by about 10 % (Jones) and 19 %
-(Peters-6) against ``eigvals`` there, with separations equal to 5e-11
-(``benchmarks/bench_state_batch.py``). ``eigvals`` of the coarse grid remain the dominant cost.
+**Cost.** Per design with a flutter speed, 16 coarse speeds of Newton's method on the 2 x 2
+determinant and the closed-form bounds (``eigvals`` of A(U) only at the few steps the bounds do
+not decide: 3 to 4 % of them on random Peters-6 sections), and about 10 Newton solves of the
+halvings and end-step midpoints. With the ``fast`` extra (numba) both run compiled, one loop over
+designs (:mod:`~wingflutter.numerics.state_mechanism_fused`, equal to the numpy path to
+round-off); on random Peters-6 sections the classification then costs about a third of its cost
+with the 16 coarse ``eigvals`` of the whole spectrum, the same labels, the separations equal to
+1e-10 but at sharp minima (``benchmarks/bench_state_batch.py``).
 
 A branch oscillates where its frequency exceeds ``floor`` times the largest frequency of the two
 branches on the grid (the classifier's ``OSCILLATORY_FLOOR``); elsewhere s is infinite.
