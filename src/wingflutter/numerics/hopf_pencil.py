@@ -224,15 +224,18 @@ def _reshifted(b0, b2, balance, speeds, refine, tolerances: Tolerances):
     rows, ranks = np.nonzero(refine[:, None] & np.isfinite(speeds))
     if not rows.size:
         return speeds
-    c0, c2 = bialternate_sum(b0[rows]), bialternate_sum(b2[rows])
+    # The bialternate sums once per design, however many of its candidates are re-solved.
+    designs, of = np.unique(rows, return_inverse=True)
+    c0, c2 = bialternate_sum(b0[designs]), bialternate_sum(b2[designs])
     theta = speeds[rows, ranks] ** -2
     shift = theta.copy()
-    vector = np.full(c0.shape[:-1], c0.shape[-1] ** -0.5)
+    vector = np.full((rows.size, c0.shape[-1]), c0.shape[-1] ** -0.5)
     active = np.arange(rows.size)
     last_move = np.full(rows.size, np.inf)
     for step in range(INVERSE_STEPS + RAYLEIGH_STEPS):
-        x = regular_solve(c0[active] + shift[active, None, None] * c2[active],
-                          c2[active] @ vector[active, :, None])[..., 0]
+        stiffness = c2[of[active]]
+        x = regular_solve(c0[of[active]] + shift[active, None, None] * stiffness,
+                          stiffness @ vector[active, :, None])[..., 0]
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             mu = np.einsum("ki,ki->k", vector[active], x)
             estimate = shift[active] - 1.0 / mu

@@ -44,9 +44,10 @@ over the designs and no per-design tracker:
    2, a step is decided where each miss is below 1/4 of its root's bounded distance at both ends
    and of its distance to the other root of the pair: then each prediction's nearest root is its
    own by more than three times its miss, the assignment on the whole spectrum would pick the same
-   two, and its exact distances, at least the bounds, would accept them (:func:`_step`). s depends on the pair
-   as a set, so the two structural roots may come close to each other (a near coalescence, or
-   a frequency crossing) without making the step ambiguous, and which of them continues which is
+   two, and its exact distances, at least the bounds, would accept them (:func:`_step`); other
+   steps take the whole spectrum and the rule as it stands. s depends on the pair as a set, so
+   the two structural roots may come close to each other (a near coalescence, or a frequency
+   crossing) without making the step ambiguous, and which of them continues which is
    never needed: at a veering of the two a first-order prediction cannot tell an exact crossing
    from a near one, so no crossing is claimed; the refinement below finds the minimum.
 
@@ -352,7 +353,7 @@ def _pairs(values, tolerances: Tolerances):
 def _exact_outside(system, u, roots):
     """The whole spectrum (K, n) of A(u) at speeds u (K,) [m/s] and the distance (K, 2) [1/s] of the roots of
     each row nearest ``roots`` (K, 2) to every other root outside that pair (``eigvals``)."""
-    values = _eigenvalues(*(x for x in system[:3]), u[:, None])[:, 0]
+    values = _eigenvalues(*system[:3], u[:, None])[:, 0]
     j = np.argmin(np.abs(values[:, None, :] - roots[:, :, None]), axis=-1)
     return values, _pair_of(values, j).outside
 
@@ -378,7 +379,7 @@ def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, 
     exact = np.zeros(count, dtype=bool)
     near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1))
     if near.size:
-        got, gap, found = _pair_near(_subset(system, near), u[near], prediction[near], tolerances)
+        got, gap, found = _pair_near(system, u[near], prediction[near], tolerances, rows=near)
         with np.errstate(invalid="ignore"):
             miss = np.abs(got - prediction[near])
             apart = np.abs(got[:, 0] - got[:, 1])[:, None]
@@ -392,8 +393,9 @@ def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, 
         start_gap = previous.outside[rest].copy()
         again = np.flatnonzero(~previous.exact[rest] & alive[rest])
         if again.size:
-            start_values[rest[again]], start_gap[again] = _exact_outside(_subset(system, rest[again]),
-                                                                         start_u[rest[again]], previous.roots[rest[again]])
+            redo = rest[again]
+            start_values[redo], start_gap[again] = _exact_outside(_subset(system, redo), start_u[redo],
+                                                                  previous.roots[redo])
         sub = _Pair(None, start_gap, previous.apart[rest])
         matched, matched_ok = _matched(values[rest], np.where(alive[rest, None], prediction[rest], 0.0), sub)
         roots[rest], outside[rest] = matched.roots, matched.outside
@@ -664,10 +666,10 @@ def _iterated(terms, guess):
     return s, converged & np.isfinite(s)
 
 
-def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True):
+def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True, rows=None):
     r"""The structural pair (K, 2) of A(u) at speeds u (K,) [m/s] near ``guess`` (K, 2) [1/s], a lower bound of
     each root's distance to every root of A(u) outside the pair (K, 2) [1/s], and where they were found (K,)
-    (module docstring, step 2).
+    (module docstring, step 2), for the systems ``rows`` (K,) of the stack (all of them by default).
 
     The pair is found by Newton's method on the structural determinant (:func:`_iterated`). Its eigenvectors
     follow in closed form, :math:`x = [q, sq, (sI - UE)^{-1}(A_{zq} + sA_{zd})q]` with q the null vector of
@@ -684,15 +686,17 @@ def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True):
     :data:`DEFLATION_CONDITION`. With the ``fast`` extra (and ``compiled``) the same steps run compiled,
     :func:`wingflutter.numerics.state_mechanism_fused.pair_near`.
     """
-    count = system[0].shape[0]
+    rows = np.arange(system[0].shape[0]) if rows is None else rows
+    count = rows.size
     outside = np.full((count, 2), np.nan)
     found = np.zeros(count, dtype=bool)
     if system[3] is None:
         return np.full((count, 2), np.nan + 0j), outside, found
     if fused.AVAILABLE and compiled:
-        return fused.pair_near(*system, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE,
+        return fused.pair_near(*system, rows, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE,
                                real_root=tolerances.real_root, double_root=DOUBLE_ROOT, condition=DEFLATION_CONDITION,
                                eps=EPS)
+    system = _subset(system, rows)
     terms = _lag_terms(system, u)
     roots, converged = _iterated(terms, guess)
     at, h, j, vec, inv = terms[0], terms[7], terms[8], system[4], system[5]
@@ -707,7 +711,8 @@ def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True):
         x = np.concatenate([q, roots[..., None] * q, np.einsum("kab,kmb->kma", vec, lag)], axis=-1)
         w = np.stack([x[:, 0].real, x[:, 0].imag, x[:, 1].real, x[:, 1].imag], axis=-1)  # (K, n, 4)
         w = w / np.linalg.norm(w, axis=-2, keepdims=True)
-        w1_inv = regular_solve(np.where(np.isfinite(w[:, :4]), w[:, :4], 0.0), np.broadcast_to(np.eye(4), (count, 4, 4)))
+        w1 = np.where(np.isfinite(w[:, :4]), w[:, :4], 0.0)
+        w1_inv = regular_solve(w1, np.broadcast_to(np.eye(4), (count, 4, 4)))
         k = w[:, 4:] @ w1_inv
         # kappa_1(T) = |T|_1 |T^-1|_1, T^-1 = [[W_1^-1, 0], [-K, I]].
         kappa = (np.maximum(np.max(np.sum(np.abs(w), axis=-2), axis=-1), 1.0)

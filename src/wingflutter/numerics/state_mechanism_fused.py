@@ -1,4 +1,4 @@
-"""The structural pair and its gaps of :mod:`~wingflutter.numerics.state_mechanism` compiled into one loop over designs (the ``fast`` extra).
+"""The structural pair of :mod:`~wingflutter.numerics.state_mechanism` compiled into one loop over designs (``fast`` extra).
 
 :func:`pair_near` computes, design by design in compiled code, what
 :func:`wingflutter.numerics.state_mechanism._pair_near` computes with numpy array operations:
@@ -34,16 +34,17 @@ def _jit(func):
     return numba.njit(cache=True, error_model="numpy", nogil=True)(func)
 
 
-def pair_near(a0, a1, a2, lam, vec, inv, u, guess, *, steps: int, tolerance: float, real_root: float,
+def pair_near(a0, a1, a2, lam, vec, inv, rows, u, guess, *, steps: int, tolerance: float, real_root: float,
               double_root: float, condition: float, eps: float):
     """(roots (K, 2), lower bounds of their gaps (K, 2), found (K,)) of
-    :func:`~wingflutter.numerics.state_mechanism._pair_near`, compiled (module docstring)."""
-    count = a0.shape[0]
+    :func:`~wingflutter.numerics.state_mechanism._pair_near` for the systems ``rows`` (K,) of the stack,
+    compiled (module docstring)."""
+    count = rows.size
     roots = np.empty((count, 2), dtype=complex)
     outside = np.empty((count, 2))
     found = np.zeros(count, dtype=np.bool_)
-    _kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), steps, tolerance, real_root, double_root, condition,
-            eps, roots, outside, found)
+    _kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), np.ascontiguousarray(rows, dtype=np.intp), steps,
+            tolerance, real_root, double_root, condition, eps, roots, outside, found)
     return roots, outside, found
 
 
@@ -102,9 +103,9 @@ def _newton_kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, roots,
             roots[row, r], converged[row, r] = _newton(at, g, h, j, poles, guess[row, r], steps, tolerance)
 
 
-def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, double_root, condition, eps,
+def _kernel(a0, a1, a2, lam, vec, inv, u, guess, systems, steps, tolerance, real_root, double_root, condition, eps,
             roots, outside, found):
-    count, n = a0.shape[0], a0.shape[1]
+    count, n = systems.size, a0.shape[1]
     m = n - 4
     at = np.empty((n, n))
     g = np.empty((2, m), dtype=np.complex128)
@@ -125,7 +126,8 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
     centres = np.empty(m, dtype=np.complex128)
     x = np.empty(n, dtype=np.complex128)
     for row in range(count):
-        _terms(a0, a1, a2, lam, vec, inv, row, u[row], at, g, h, j, poles)
+        design = systems[row]
+        _terms(a0, a1, a2, lam, vec, inv, design, u[row], at, g, h, j, poles)
         ok = True
         for r in range(2):
             s, converged = _newton(at, g, h, j, poles, guess[row, r], steps, tolerance)
@@ -149,7 +151,7 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
             for a in range(m):
                 total = 0j
                 for i in range(m):
-                    total += vec[row, a, i] * lag[i]
+                    total += vec[design, a, i] * lag[i]
                 x[4 + a] = total
             re, im = 0.0, 0.0
             for a in range(n):
@@ -194,7 +196,7 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, real_root, do
             for c in range(2):
                 total = 0j
                 for b in range(m):
-                    total += inv[row, i, b] * k[b, 2 + c]
+                    total += inv[design, i, b] * k[b, 2 + c]
                 p[i, c] = total
         for i in range(m):
             for b in range(m):
