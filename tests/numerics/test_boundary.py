@@ -245,3 +245,21 @@ def test_a_reshifted_candidate_is_polished_to_its_crossing_in_the_batch():
                               density=np.array([1.225]), speed_min=0.0, speed_max=250.0)
     speed = batch.flutter_speed[0]
     assert sigma(speed * (1.0 - 3e-5)) < 0.0 < sigma(speed * (1.0 + 3e-5))
+
+
+def test_no_neutral_point_at_the_round_off_of_infinite_speed():
+    """Designs 51 and 83 of random_peters_10 have a branch whose growth tends to zero like 1/U without
+    changing sign (eigvals of A(U): of one sign within 10 % about 3.4e6 and 7.5e6 m/s, at 3e-11 and 5e-13
+    of |lambda|): their pencils' double root at theta = 0 split by round-off gave flutter points there.
+    None is found above 1e5 m/s now, while design 67 keeps its genuine crossing at 2.92e4 m/s (the
+    growth changes sign within 1 % of it, at 2e-10 of |lambda| either side)."""
+    from wingflutter.numerics.boundary import exact_boundary
+
+    systems, _, _ = random_peters_10(84)
+    for i in (51, 83):
+        assert not [p for p in exact_boundary(systems[i]) if p.kind == "flutter" and p.speed > 1e5]
+    high = [p for p in exact_boundary(systems[67]) if p.kind == "flutter" and p.speed > 1e4]
+    assert len(high) == 1 and high[0].speed == pytest.approx(2.92e4, rel=1e-3)
+    for factor, sign in ((0.99, 1.0), (1.01, -1.0)):
+        lam = np.linalg.eigvals(systems[67].matrix(high[0].speed * factor))
+        assert sign * lam[np.argmin(np.abs(lam - 1j * high[0].frequency))].real > 0.0

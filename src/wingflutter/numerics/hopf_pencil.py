@@ -218,7 +218,8 @@ def _reshifted(b0, b2, balance, speeds, refine, tolerances: Tolerances):
     ``root_speed`` (relative), by no less than :data:`STAGNATION` times its last move (the root's
     round-off), or after :data:`RAYLEIGH_STEPS`. A shift singular to the last bit is
     the root to working precision: the estimate stays. An estimate that is not a positive theta
-    keeps the candidate. Two candidates may converge on one crossing; their polished points are
+    keeps the candidate; one that converges to the root at U = infinity (:func:`_at_infinity`) is no
+    candidate. Two candidates may converge on one crossing; their polished points are
     merged by the caller.
     """
     rows, ranks = np.nonzero(refine[:, None] & np.isfinite(speeds))
@@ -256,7 +257,7 @@ def _reshifted(b0, b2, balance, speeds, refine, tolerances: Tolerances):
         if not active.size:
             break
     speeds = speeds.copy()
-    speeds[rows, ranks] = theta ** -0.5
+    speeds[rows, ranks] = np.where(_at_infinity(theta, balance[rows], tolerances), np.nan, theta ** -0.5)
     speeds = np.sort(speeds, axis=-1)
     return _distinct(speeds, tolerances)
 
@@ -288,12 +289,28 @@ def _pencil_speeds(b0, b2, shift, balance, tolerances: Tolerances):
     nonzero = size > tolerances.root_speed**2 * np.maximum(np.max(size, axis=-1, keepdims=True), TINY)
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = used[:, None] - 1.0 / np.where(nonzero, mu, 1.0)
-        real = nonzero & (np.abs(theta.imag) <= tolerances.real_speed * np.abs(theta)) & (theta.real > 0.0)
+        real = (nonzero & (np.abs(theta.imag) <= tolerances.real_speed * np.abs(theta))
+                & ~_at_infinity(theta.real, balance[:, None], tolerances))
         speeds = np.where(real, 1.0 / np.sqrt(np.where(real, theta.real, 1.0)), np.nan)
     # The round-off of roots at U = 0, against the balance speed, and duplicates.
     speeds = np.where(speeds > tolerances.root_speed * balance[:, None], speeds, np.nan)
     speeds = np.sort(speeds, axis=-1)
     return _distinct(speeds, tolerances), rcond, regular, used
+
+
+def _at_infinity(theta, balance, tolerances: Tolerances):
+    """Whether each root theta [s^2/m^2] is that of U = infinity: not positive, or within ``real_speed`` of zero
+    relative to the balance shift 1 / balance^2 (``balance`` [m/s], broadcast).
+
+    A pencil whose branch tends to neutral as U grows without bound (a pair of B0 summing to zero:
+    its growth falls like 1/U and never changes sign) has a double root at theta = 0, which round-off
+    splits by about sqrt(eps) of the shift: candidates at thousands of times the balance speed (two of
+    100 random Peters-10 sections, at 3.4e6 and 7.5e6 m/s, 7,200 and 12,500 times theirs, theta 1.9e-8
+    and 6.4e-9 of the shift, the growth of the branch 3e-11 and 5e-13 of |lambda| and of one sign
+    within 10 % about them). ``real_speed``, 8 sqrt(eps), is the tolerance above that split; a genuine
+    crossing is then beyond 2,900 times the balance speed.
+    """
+    return ~(theta > tolerances.real_speed * balance ** -2.0)
 
 
 def _distinct(speeds, tolerances: Tolerances):
