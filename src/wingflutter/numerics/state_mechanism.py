@@ -87,11 +87,14 @@ bracket's samples, to a few 1e-3 at such sharp minima (always far below the defa
 **Cost.** Per design with a flutter speed, 16 coarse speeds of Newton's method on the 2 x 2
 determinant and the closed-form bounds (``eigvals`` of A(U) only at the few steps the bounds do
 not decide: 3 to 4 % of them on random Peters-6 sections), and about 10 Newton solves of the
-halvings and end-step midpoints. With the ``fast`` extra (numba) both run compiled, one loop over
-designs (:mod:`~wingflutter.numerics.state_mechanism_fused`, equal to the numpy path to
-round-off); on random Peters-6 sections the classification then costs about a third of its cost
-with the 16 coarse ``eigvals`` of the whole spectrum, the same labels, the separations equal to
-1e-10 but at sharp minima (``benchmarks/bench_state_batch.py``).
+halvings and end-step midpoints, both compiled with the ``fast`` extra (numba), one loop over
+designs (:mod:`~wingflutter.numerics.state_mechanism_fused`, equal to the numpy form to
+round-off): the classification costs 56 instead of 124 us per Jones design and 111 instead of 281
+per Peters-6 design against the 16 coarse ``eigvals`` of the whole spectrum, the same labels,
+the separations equal to 1e-10 but at sharp minima (``benchmarks/bench_state_batch.py``). In
+numpy the pair and its bounds cost more than ``eigvals`` (8 against 6 us per Jones design and
+speed): without the extra every coarse step takes the whole spectrum, the halvings Newton's
+method in numpy.
 
 A branch oscillates where its frequency exceeds ``floor`` times the largest frequency of the two
 branches on the grid (the classifier's ``OSCILLATORY_FLOOR``); elsewhere s is infinite.
@@ -370,14 +373,18 @@ def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, 
     the pair: then each prediction's nearest root is its own, by more than three times its miss, so that
     the matching on the whole spectrum (:func:`_matched`) picks the same two and, its gaps being at least
     the bounds, accepts them. Every other step is matched on the whole spectrum (``eigvals``) with the
-    exact gaps at its start (``previous.exact``: found again where they were bounds).
+    exact gaps at its start (``previous.exact``: found again where they were bounds), and so is every
+    step without the ``fast`` extra, where that is the cheaper of the two; :func:`_pair_near`'s numpy
+    form is then the reference the compiled kernel is tested against.
     """
     count, n = u.size, system[0].shape[-1]
     roots = np.full((count, 2), np.nan + 0j)
     outside = np.full((count, 2), np.nan)
     clear = np.zeros(count, dtype=bool)
     exact = np.zeros(count, dtype=bool)
-    near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1))
+    # Without the fast extra the numpy form of the pair and its bounds costs more than eigvals of the whole
+    # spectrum (Jones: 8 against 6 us per design and speed), which decides every step identically.
+    near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1)) if fused.AVAILABLE else np.empty(0, int)
     if near.size:
         got, gap, found = _pair_near(system, u[near], prediction[near], tolerances, rows=near)
         with np.errstate(invalid="ignore"):
@@ -386,8 +393,13 @@ def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, 
             clear[near] = found & np.all(miss < ACCEPT * np.minimum(np.minimum(gap, previous.outside[near]), apart),
                                          axis=-1)
         roots[near], outside[near] = got, gap
-    values = np.full((count, n), np.nan + 0j)
     rest = np.flatnonzero(~clear)
+    if rest.size == count and np.all(previous.exact):
+        # Every step on the whole spectrum with the exact gaps at its start (no copies of the rows).
+        values = _eigenvalues(*system[:3], u[:, None])[:, 0]
+        matched, matched_ok = _matched(values, np.where(alive[:, None], prediction, 0.0), previous)
+        return _Pair(matched.roots, matched.outside, matched.apart, np.ones(count, dtype=bool)), matched_ok, values
+    values = np.full((count, n), np.nan + 0j)
     if rest.size:
         values[rest] = _eigenvalues(*(x[rest] for x in system[:3]), u[rest, None])[:, 0]
         start_gap = previous.outside[rest].copy()
