@@ -24,21 +24,29 @@ prints, per model:
   scan of 16 speeds, one ``numpy.linalg.eigvals`` over the (designs x 16, n, n) stack of A(U)
   (it would still need the refinement, and cannot see a flutter region narrower than its step).
 
-Measured (``--designs 20000 --repeat 2 --few 4``, a machine shared at a load average of 5 to 6
-on its 2 cores, so CPU times are inflated), designs/s with a core each on 2 processes: Jones
-10,527, Peters-6 4,039 (the target, 10,000, is met for Jones only); one process, CPU: Jones
-5,480, Peters-6 2,258; the hard / soft classification 127 us per Jones design and 265 per Peters
-design; in the profile (cProfile), ``eigvals`` (mostly its 16 coarse speeds, the whole spectrum
-for the acceptance's gaps) 87 and 230 us of the batch's 206 and 503. Side by side in one session
-(processor time, 20,000 designs, one process), before and after the classification's refinements
-were pooled into larger calls (both minima of a design, the interior and end brackets and both
-midpoints of a halving in one call each; Newton iterating only the rows not yet converged; the
-classification over 8 blocks of the boundary at once): Jones 4,356 -> 5,630 designs/s, Peters-6
-2,010 -> 2,180, the same labels, U_F and U_D, separations equal to 2e-14. None of the designs
-left to the per-design classifier; U_F and U_D equal to the per-design ones to 5.8e-14, the same
-mechanism on the designs compared. Peters-6 stays far from the target: its boundary alone runs
-at about 5,600 designs/s per core on this machine (its bialternate pencil and ``solve``), and
-the 16 coarse ``eigvals`` of 10 x 10 matrices are a further 230 us per design.
+``--models`` picks the models (Jones, Peters-6 and Peters-10; the first two by default).
+
+Measured before (main 895d28d: the classification's 16 coarse speeds by ``eigvals`` of the whole
+spectrum, an ill-conditioned pencil re-solved whole on each candidate) and after (the structural
+pair by Newton's method with the lag roots' distances bounded in closed form, compiled with the
+``fast`` extra; the root nearest each such candidate re-solved alone by inverse and
+Rayleigh-quotient iteration), one after the other in one run on a machine shared at a load average
+of 1.7 to 2.8 on its 2 cores (``--designs 20000 --repeat 2 --few 4``; Peters-10 ``--designs 4000
+--few 2 --models "peters 10"``). Designs/s with a core each on 2 processes: Jones 10,841 ->
+17,818, Peters-6 4,504 -> 7,154, Peters-10 706 -> 1,413 (the target, 10,000, is met for Jones
+only); one process, CPU: Jones 5,675 -> 9,173, Peters-6 2,267 -> 3,747, Peters-10 401 -> 828.
+The boundary alone (CPU, one process): Jones 19,187 -> 18,948 and Peters-6 6,260 -> 6,402
+(unchanged), Peters-10 509 -> 1,110. The hard / soft classification: Jones 124 -> 56 us per
+design, Peters-6 281 -> 111 (of which the compiled pair and bounds 48 and the halvings' Newton 12).
+The same labels as before on 8,192 designs of each of Jones and Peters-6 (separations equal to
+1e-10 but at one sharp minimum, 1.4e-4) and as analyze on the designs compared; U_F, U_D equal
+to per-design to 2.6e-8 (Peters-10, whose crossings are defined only to that round-off) and
+5.8e-14 (Jones, Peters-6); none left to the per-design classifier. Without the ``fast`` extra (the numpy path, side by side in one run, 8,192
+designs): Jones 5,664 -> 5,347 designs/s, Peters-6 2,221 -> 2,167 (every coarse step on the
+whole spectrum, as before). Peters-6 stays below the target: its boundary alone (the bialternate
+pencil's 45 x 45 ``solve`` and its condition estimate, 49 us per design; the ``eig`` of the
+Hopf refinement and of A(0), 35; the pencil's ``eigvals``, about 27) is 156 us per design, 78 %
+of the 200 us per core that 10,000 designs/s on 2 cores allow.
 
 Usage: ``python benchmarks/bench_state_batch.py [--designs N] [--few K]`` (defaults 20,000 and 8;
 about a minute on an idle machine). Set ``OPENBLAS_NUM_THREADS=1``: the matrices are small and
