@@ -216,3 +216,50 @@ def _branch_growth(system, u, frequency):
     """Re lambda [1/s] of the eigenvalue of A(u) nearest i ``frequency``."""
     lam = np.linalg.eigvals(system.matrix(u))
     return lam[np.argmin(np.abs(lam - 1j * frequency))].real
+
+
+# Design 415 of the benchmark's random sections (benchmarks/bench_state_batch.py, seed 3): a Peters-10
+# section whose ill-conditioned pencil left its first candidate far enough off that the batch's Newton
+# iteration stopped 9e-4 from the crossing (at 8.6794 m/s, sigma = +3.6e-7 1/s).
+FAR_CANDIDATE = TypicalSection(semichord=1.0, mass_per_span=42.93573832601781, pitch_inertia=16.083520463272716,
+                               elastic_axis=-0.33197193728667923, cg_offset=0.22699688535966042,
+                               plunge_stiffness=166461.9682139976, pitch_stiffness=40208.80115818179)
+
+
+def test_a_reshifted_candidate_is_polished_to_its_crossing_in_the_batch():
+    """The root nearest an ill-conditioned pencil's candidate, re-solved alone (inverse and Rayleigh-quotient
+    iteration), lets the batch's Newton iteration reach the crossing: the growth of the branch (eigvals, an
+    independent method) changes sign within 3e-5 of the batch's U_F (measured 5.7e-6 from Brent's root of
+    it, where sigma is smooth to 1e-12 of its 4.5e-8 change over 1e-4)."""
+    from wingflutter.campaign.batch_state import solve_state_batch
+
+    system = Peters(states=10).system(FAR_CANDIDATE, 1.225)
+
+    def sigma(u):
+        lam = np.linalg.eigvals(system.matrix(u))
+        return lam[np.argmin(np.abs(lam - 70.7337j))].real
+
+    fields = ("semichord", "mass_per_span", "pitch_inertia", "elastic_axis", "cg_offset", "plunge_stiffness",
+              "pitch_stiffness")
+    batch = solve_state_batch(Peters(states=10), **{f: np.array([getattr(FAR_CANDIDATE, f)]) for f in fields},
+                              density=np.array([1.225]), speed_min=0.0, speed_max=250.0)
+    speed = batch.flutter_speed[0]
+    assert sigma(speed * (1.0 - 3e-5)) < 0.0 < sigma(speed * (1.0 + 3e-5))
+
+
+def test_no_neutral_point_at_the_round_off_of_infinite_speed():
+    """Designs 51 and 83 of random_peters_10 have a branch whose growth tends to zero like 1/U without
+    changing sign (eigvals of A(U): of one sign within 10 % about 3.4e6 and 7.5e6 m/s, at 3e-11 and 5e-13
+    of |lambda|): their pencils' double root at theta = 0 split by round-off gave flutter points there.
+    None is found above 1e5 m/s now, while design 67 keeps its genuine crossing at 2.92e4 m/s (the
+    growth changes sign within 1 % of it, at 2e-10 of |lambda| either side)."""
+    from wingflutter.numerics.boundary import exact_boundary
+
+    systems, _, _ = random_peters_10(84)
+    for i in (51, 83):
+        assert not [p for p in exact_boundary(systems[i]) if p.kind == "flutter" and p.speed > 1e5]
+    high = [p for p in exact_boundary(systems[67]) if p.kind == "flutter" and p.speed > 1e4]
+    assert len(high) == 1 and high[0].speed == pytest.approx(2.92e4, rel=1e-3)
+    for factor, sign in ((0.99, 1.0), (1.01, -1.0)):
+        lam = np.linalg.eigvals(systems[67].matrix(high[0].speed * factor))
+        assert sign * lam[np.argmin(np.abs(lam - 1j * high[0].frequency))].real > 0.0
