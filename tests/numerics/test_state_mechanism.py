@@ -245,7 +245,7 @@ def _systems_and_pairs(model, count=60, seed=13):
 
 @pytest.mark.parametrize("model", sorted(MODELS))
 @pytest.mark.parametrize("compiled", [False, True])
-def test_the_structural_pair_and_its_gap_bounds_against_the_whole_spectrum(model, compiled):
+def test_the_structural_pair_and_its_gap_bounds_against_the_whole_spectrum(model, compiled, monkeypatch):
     """The pair that Newton's method finds from guesses 1e-4 off, with the deflated lag block's lower bounds of
     its distances to every other root: against eigvals of A(U) (an independent method), each found root is a
     root of A(U) to 1e-11, and no bound exceeds the exact distance (to 1e-9 of it); the bounds decide most
@@ -256,6 +256,8 @@ def test_the_structural_pair_and_its_gap_bounds_against_the_whole_spectrum(model
 
     if compiled and not state_mechanism_fused.AVAILABLE:
         pytest.skip("the fast extra (numba) is not installed")
+    # compiled whatever the call's size (state_mechanism_fused.worth)
+    monkeypatch.setattr(state_mechanism_fused, "MIN_ROWS", 0)
     system, u, values, want = _systems_and_pairs(model)
     roots, bound, found = _pair_near(system, u, want * (1.0 + 1e-4j), DEFAULT_TOLERANCES, compiled=compiled)
     assert found.mean() >= 0.9
@@ -271,7 +273,7 @@ def test_the_structural_pair_and_its_gap_bounds_against_the_whole_spectrum(model
 
 
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_the_compiled_structural_pair_equals_the_numpy_one(model):
+def test_the_compiled_structural_pair_equals_the_numpy_one(model, monkeypatch):
     """The fast extra's kernel (numerics/state_mechanism_fused.py) against the numpy path it transcribes:
     the same pairs found, roots and bounds equal to round-off (1e-10 relative), and the same Newton roots."""
     from wingflutter.core.tolerances import DEFAULT_TOLERANCES
@@ -280,6 +282,7 @@ def test_the_compiled_structural_pair_equals_the_numpy_one(model):
 
     if not state_mechanism_fused.AVAILABLE:
         pytest.skip("the fast extra (numba) is not installed")
+    monkeypatch.setattr(state_mechanism_fused, "MIN_ROWS", 0)
     system, u, _, want = _systems_and_pairs(model)
     guess = want * (1.0 + 1e-4j)
     fast, slow = (_pair_near(system, u, guess, DEFAULT_TOLERANCES, compiled=c) for c in (True, False))
@@ -290,3 +293,15 @@ def test_the_compiled_structural_pair_equals_the_numpy_one(model):
     fast, slow = (_newton_roots(system, u, guess, compiled=c) for c in (True, False))
     assert np.array_equal(fast[1], slow[1])
     assert np.max(np.abs(fast[0] - slow[0])[fast[1]] / np.abs(slow[0][fast[1]])) < 1e-10
+
+
+def test_a_small_call_runs_numpy_until_the_kernels_are_loaded(monkeypatch):
+    """numba's start (about 0.4 s) is paid only by calls large enough to recover it, or once it is paid."""
+    from wingflutter.numerics import state_mechanism_fused
+
+    monkeypatch.setattr(state_mechanism_fused, "_state", {"loaded": False})
+    available = state_mechanism_fused.AVAILABLE
+    assert not state_mechanism_fused.worth(16)
+    assert state_mechanism_fused.worth(state_mechanism_fused.MIN_ROWS) == available
+    monkeypatch.setattr(state_mechanism_fused, "_state", {"loaded": True})
+    assert state_mechanism_fused.worth(16) == available

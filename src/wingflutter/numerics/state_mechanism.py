@@ -382,9 +382,10 @@ def _step(system, u, prediction, previous: _Pair, start_u, start_values, alive, 
     outside = np.full((count, 2), np.nan)
     clear = np.zeros(count, dtype=bool)
     exact = np.zeros(count, dtype=bool)
-    # Without the fast extra the numpy form of the pair and its bounds costs more than eigvals of the whole
-    # spectrum (Jones: 8 against 6 us per design and speed), which decides every step identically.
-    near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1)) if fused.AVAILABLE else np.empty(0, int)
+    # Without the compiled kernels (no fast extra, or a call too small to pay for loading them) the numpy
+    # form of the pair and its bounds costs more than eigvals of the whole spectrum (Jones: 8 against 6 us
+    # per design and speed), which decides every step identically.
+    near = np.flatnonzero(alive & np.all(np.isfinite(prediction), axis=-1)) if fused.worth(count) else np.empty(0, int)
     if near.size:
         got, gap, found = _pair_near(system, u[near], prediction[near], tolerances, rows=near)
         with np.errstate(invalid="ignore"):
@@ -627,7 +628,7 @@ def _newton_roots(system, u, guess, compiled: bool = True):
     count = system[0].shape[0]
     if system[3] is None:
         return np.full((count, 2), np.nan + 0j), np.zeros((count, 2), dtype=bool)
-    if fused.AVAILABLE and compiled:
+    if compiled and fused.worth(count):
         return fused.newton_roots(*system, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE)
     return _iterated(_lag_terms(system, u), guess)
 
@@ -704,7 +705,7 @@ def _pair_near(system, u, guess, tolerances: Tolerances, compiled: bool = True, 
     found = np.zeros(count, dtype=bool)
     if system[3] is None:
         return np.full((count, 2), np.nan + 0j), outside, found
-    if fused.AVAILABLE and compiled:
+    if compiled and fused.worth(count):
         return fused.pair_near(*system, rows, u, guess, steps=NEWTON_STEPS, tolerance=NEWTON_TOLERANCE,
                                real_root=tolerances.real_root, double_root=DOUBLE_ROOT, condition=DEFLATION_CONDITION,
                                eps=EPS)

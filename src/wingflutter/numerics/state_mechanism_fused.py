@@ -27,6 +27,18 @@ except ImportError:  # the fast extra is not installed: the numpy path runs
     numba = None
 
 AVAILABLE = numba is not None
+# Rows of one call from which the compiled kernels pay for numba's start in a process (its import and
+# the load of the cached kernels, about 0.4 s): they save about 10 us per row and speed against the
+# numpy path (eigvals of the whole spectrum), and a batch that makes calls this large makes at least
+# its 16 coarse speeds of them, about 65,000 rows, 0.65 s. Once loaded, every call runs compiled.
+MIN_ROWS = 4096
+_state = {"loaded": False}
+
+
+def worth(rows: int) -> bool:
+    """True where a call of ``rows`` rows runs compiled: numba is installed, and the kernels are loaded
+    in this process or the call is large enough to pay for loading them (:data:`MIN_ROWS`)."""
+    return AVAILABLE and (_state["loaded"] or rows >= MIN_ROWS)
 
 
 def _jit(func):
@@ -45,6 +57,7 @@ def pair_near(a0, a1, a2, lam, vec, inv, rows, u, guess, *, steps: int, toleranc
     found = np.zeros(count, dtype=np.bool_)
     _kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), np.ascontiguousarray(rows, dtype=np.intp), steps,
             tolerance, real_root, double_root, condition, eps, roots, outside, found)
+    _state["loaded"] = True
     return roots, outside, found
 
 
@@ -54,6 +67,7 @@ def newton_roots(a0, a1, a2, lam, vec, inv, u, guess, *, steps: int, tolerance: 
     roots = np.empty((count, 2), dtype=complex)
     converged = np.zeros((count, 2), dtype=np.bool_)
     _newton_kernel(*_contiguous(a0, a1, a2, lam, vec, inv, u, guess), steps, tolerance, roots, converged)
+    _state["loaded"] = True
     return roots, converged
 
 
