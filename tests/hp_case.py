@@ -54,9 +54,8 @@ def case_toml(*, speed_max: float, speed_step: float, aero: str = QUASI_STEADY_T
     return text + ("\n" + aero if aero else "")
 
 
-def goland_wing_toml(*, modes: int, flow: str) -> str:
-    """A Goland-wing case file (docs/references.md) with ``modes`` bending and ``modes`` torsion
-    assumed modes and the ``[flow]`` table text ``flow``."""
+def goland_wing_table(*, bending_modes: int, torsion_modes: int) -> str:
+    """The Goland wing's ``[wing]`` table (docs/references.md) with that many assumed modes."""
     return f"""\
 [wing]
 planform = "rectangular"
@@ -68,8 +67,12 @@ mass_per_span = 35.71
 pitch_inertia = 8.64
 bending_stiffness = 9.77e6
 torsional_stiffness = 0.987e6
-bending_modes = {modes}
-torsion_modes = {modes}
+bending_modes = {bending_modes}
+torsion_modes = {torsion_modes}
+"""
 
-[flow]
-{flow}"""
+
+def goland_wing_toml(*, modes: int, flow: str) -> str:
+    """A Goland-wing case file (docs/references.md) with ``modes`` bending and ``modes`` torsion
+    assumed modes and the ``[flow]`` table text ``flow``."""
+    return goland_wing_table(bending_modes=modes, torsion_modes=modes) + f"\n[flow]\n{flow}"

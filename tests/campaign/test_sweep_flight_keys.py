@@ -23,6 +23,7 @@ import pytest
 from ambiance import Atmosphere
 from click.testing import CliRunner
 
+from hp_case import goland_wing_table
 from wingflutter.campaign.runner import compute_chunk, read_results, run_sweep
 from wingflutter.campaign.sweep_def import load_sweep, sweep_from_dict
 from wingflutter.cli.main import cli
@@ -76,20 +77,7 @@ torsional_stiffness = 1.0e6
 WING = {"planform": "rectangular", "semi_span": 6.096, "chord": 1.8288, "elastic_axis": -0.34, "cg_offset": 0.2,
         "mass_per_span": 35.71, "pitch_inertia": 8.64, "bending_stiffness": 9.77e6, "torsional_stiffness": 0.987e6,
         "bending_modes": 2, "torsion_modes": 1}
-WING_TEXT = """\
-[wing]
-planform = "rectangular"
-semi_span = 6.096
-chord = 1.8288
-elastic_axis = -0.34
-cg_offset = 0.2
-mass_per_span = 35.71
-pitch_inertia = 8.64
-bending_stiffness = 9.77e6
-torsional_stiffness = 0.987e6
-bending_modes = 2
-torsion_modes = 1
-"""
+WING_TEXT = goland_wing_table(bending_modes=2, torsion_modes=1)
 
 
 def _loaded(tmp_path, text: str, name: str = "case.toml"):

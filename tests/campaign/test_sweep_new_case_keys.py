@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
+from hp_case import goland_wing_table
 from wingflutter.campaign import per_design, wing_designs
 from wingflutter.campaign.runner import compute_chunk, default_chunk_size, read_results, run_sweep
 from wingflutter.campaign.sweep_def import sweep_from_dict
@@ -30,19 +31,11 @@ SAME_PATH = 1e-12
 # matrices, is good to a few 1e-9 (1.6e-9 measured here); the batch's is exact to round-off
 # against Brent's root of the determinant (tests/numerics/test_wing_batch_swept_stores.py).
 SWEPT_DIVERGENCE = 1e-8
-WING_TEXT = """\
-[wing]
-planform = "rectangular"
-semi_span = 6.096
-chord = 1.8288
-elastic_axis = -0.34
-cg_offset = 0.2
-mass_per_span = 35.71
-pitch_inertia = 8.64
-bending_stiffness = 9.77e6
-torsional_stiffness = 0.987e6
-bending_modes = {modes}
-torsion_modes = {modes}
+
+
+def wing_text(*, modes: int, flow: str, sweep: float, station: float, offset: float, mass: float) -> str:
+    """The Goland wing (hp_case.goland_wing_table) swept by ``sweep`` [deg] with one store, quasi-steady."""
+    return goland_wing_table(bending_modes=modes, torsion_modes=modes) + f"""\
 sweep = {sweep!r}
 
 [[wing.masses]]
@@ -60,6 +53,8 @@ speed_step = 10.0
 model = "quasi-steady"
 apparent_mass = true
 """
+
+
 WING = {"planform": "rectangular", "semi_span": 6.096, "chord": 1.8288, "elastic_axis": -0.34, "cg_offset": 0.2,
         "mass_per_span": 35.71, "pitch_inertia": 8.64, "bending_stiffness": 9.77e6, "torsional_stiffness": 0.987e6,
         "masses": [{"station": 6.096, "offset": 0.2, "mass": 45.36, "inertia": 12.64}]}
@@ -82,7 +77,7 @@ def _solved(case):
 def _wing_text(row, *, modes: int = 3, flow: str = "density = 1.225\n") -> str:
     values = {"sweep": 0.0, "station": 6.096, "offset": 0.2, "mass": 45.36}
     values.update({key.rsplit(".", 1)[1]: float(row[key]) for key in row.index if key.startswith("wing.")})
-    return WING_TEXT.format(modes=modes, flow=flow, **values)
+    return wing_text(modes=modes, flow=flow, **values)
 
 
 def _same(row, result, rel, divergence_rel=None) -> None:
@@ -203,7 +198,7 @@ def test_a_sweep_of_flap_keys_gives_each_rows_case_file(model, tmp_path):
                            "'wing.masses.0.station'"),
 ])
 def test_bad_mass_keys_exit_2_with_one_line_naming_the_key_and_the_valid_ones(key, message, tmp_path):
-    text = WING_TEXT.format(modes=3, flow="density = 1.225\n", sweep=0.0, station=6.096, offset=0.2, mass=45.36)
+    text = wing_text(modes=3, flow="density = 1.225\n", sweep=0.0, station=6.096, offset=0.2, mass=45.36)
     path = tmp_path / "sweep.toml"
     path.write_text(text + f'\n[sweep]\n"{key}" = [10.0, 20.0]\n', encoding="utf-8")
     result = CliRunner().invoke(cli, ["sweep", str(path), "--out", str(tmp_path / "out")])

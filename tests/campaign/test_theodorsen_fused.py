@@ -59,14 +59,19 @@ def test_fused_classification_equals_the_numpy_path():
     np.testing.assert_allclose(fused.closest_separation, numpy_path.closest_separation, rtol=0.0, atol=ROUND_OFF)
 
 
-def test_fused_tracking_equals_the_numpy_path_where_designs_are_lost():
-    """Roots followed past the flutter speed to 250 m/s: steps halved, branches lost, as in numpy."""
+def past_flutter():
+    """60 designs whose roots are followed past their flutter speeds to 250 m/s, where branches are lost:
+    their section arrays, harmonic flutter onsets and the p-k continuation's first speeds."""
     inputs = designs(60, seed=8)
     for name in ("speed_min", "speed_max"):
         inputs.pop(name)
     arrays = section_arrays(**inputs)
-    onset = harmonic_batch.harmonic_flutter(arrays, 0.0, 250.0)
-    rest = np.full(arrays.size, ZERO_SPEED * 250.0)
+    return arrays, harmonic_batch.harmonic_flutter(arrays, 0.0, 250.0), np.full(arrays.size, ZERO_SPEED * 250.0)
+
+
+def test_fused_tracking_equals_the_numpy_path_where_designs_are_lost():
+    """Roots followed past the flutter speed to 250 m/s: steps halved, branches lost, as in numpy."""
+    arrays, onset, rest = past_flutter()
     start, slopes = harmonic_batch.rest_roots(arrays, onset.still_air, rest)
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
     expected = track_roots(arrays, start, slopes, grid, step_floor(grid[:, -1]))
@@ -147,12 +152,7 @@ def test_compiled_search_equals_the_numpy_search_where_designs_are_lost(before):
     """The whole search of the closest separation (coarse grid, fine grid, Hermite closest approach) compiled,
     against theodorsen_batch._search: grids up to 250 m/s, past most flutter speeds, lose branches on the way,
     so the separations of lost designs, over the speeds where both roots were found, are compared too."""
-    inputs = designs(60, seed=8)
-    for name in ("speed_min", "speed_max"):
-        inputs.pop(name)
-    arrays = section_arrays(**inputs)
-    onset = harmonic_batch.harmonic_flutter(arrays, 0.0, 250.0)
-    rest = np.full(arrays.size, ZERO_SPEED * 250.0)
+    arrays, onset, rest = past_flutter()
     grid = np.maximum(np.linspace(0.0, 250.0, 12), rest[:, None])
     floor = step_floor(np.full(arrays.size, 250.0))
     expected = theodorsen_batch._search(arrays, onset.still_air, rest, grid, before, floor)

@@ -168,15 +168,10 @@ def test_the_per_design_rule_in_the_batch_agrees_with_the_fast_tracking(model):
     from wingflutter.flutter.classify import OSCILLATORY_FLOOR
     from wingflutter.numerics.state_batch import state_boundaries
     from wingflutter.numerics.state_mechanism import continued_separation, structural_separation
-    from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
     aero = MODELS[model]
     sections, densities = random_sections(40, seed=7)
-    f = {name: np.array([getattr(s, name) for s in sections]) for name in FIELDS}
-    a0, a1, a2 = aero.matrices(mass=section_mass_matrix(f["mass_per_span"], f["pitch_inertia"], f["semichord"],
-                                                        f["cg_offset"]),
-                               stiffness=section_stiffness_matrix(f["plunge_stiffness"], f["pitch_stiffness"]),
-                               semichord=f["semichord"], elastic_axis=f["elastic_axis"], density=densities)
+    f, (a0, a1, a2) = _state_matrices(aero, sections, densities)
     hi = 5.0 * f["semichord"] * np.array([s.pitch_frequency for s in sections])
     lo = np.zeros(hi.size)
     found = state_boundaries(a0, a1, a2, n_dof=2, speed_min=lo, speed_max=hi, tolerances=DEFAULT_TOLERANCES)
@@ -197,15 +192,10 @@ def test_newton_on_the_structural_determinant_finds_the_eigenvalues_of_the_state
     """The two structural roots of A(U) (from eigvals, an independent method) at several speeds, found again by
     Newton's method on the 2 x 2 determinant with the lag states eliminated from guesses 1e-4 off, to 1e-12."""
     from wingflutter.numerics.state_mechanism import _lag_form, _newton_roots
-    from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
     aero = MODELS[model]
     sections, densities = random_sections(30, seed=11)
-    f = {name: np.array([getattr(s, name) for s in sections]) for name in FIELDS}
-    a0, a1, a2 = aero.matrices(mass=section_mass_matrix(f["mass_per_span"], f["pitch_inertia"], f["semichord"],
-                                                        f["cg_offset"]),
-                               stiffness=section_stiffness_matrix(f["plunge_stiffness"], f["pitch_stiffness"]),
-                               semichord=f["semichord"], elastic_axis=f["elastic_axis"], density=densities)
+    f, (a0, a1, a2) = _state_matrices(aero, sections, densities)
     system = (a0, a1, a2) + _lag_form(a0, a1, a2)
     omega = np.array([s.pitch_frequency for s in sections])
     rest = np.linalg.eigvals(a0)
@@ -221,19 +211,25 @@ def test_newton_on_the_structural_determinant_finds_the_eigenvalues_of_the_state
         assert np.max(np.abs(got - want) / np.abs(want)) < 1e-12
 
 
+def _state_matrices(aero, sections, densities):
+    """The sections' fields as arrays, and their stacked state matrices (A0, A1, A2) by the batch's assembly."""
+    from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
+
+    f = {name: np.array([getattr(s, name) for s in sections]) for name in FIELDS}
+    return f, aero.matrices(mass=section_mass_matrix(f["mass_per_span"], f["pitch_inertia"], f["semichord"],
+                                                     f["cg_offset"]),
+                            stiffness=section_stiffness_matrix(f["plunge_stiffness"], f["pitch_stiffness"]),
+                            semichord=f["semichord"], elastic_axis=f["elastic_axis"], density=densities)
+
+
 def _systems_and_pairs(model, count=60, seed=13):
     """Random systems, speeds up to 3 b omega_alpha, and their structural pairs from eigvals (nearest the in-vacuo
     modes, perturbed by 1e-4 as a prediction would be), with every root of A(U)."""
     from wingflutter.numerics.state_mechanism import _lag_form
-    from wingflutter.structure.section import section_mass_matrix, section_stiffness_matrix
 
     aero = MODELS[model]
     sections, densities = random_sections(count, seed=seed)
-    f = {name: np.array([getattr(s, name) for s in sections]) for name in FIELDS}
-    a0, a1, a2 = aero.matrices(mass=section_mass_matrix(f["mass_per_span"], f["pitch_inertia"], f["semichord"],
-                                                        f["cg_offset"]),
-                               stiffness=section_stiffness_matrix(f["plunge_stiffness"], f["pitch_stiffness"]),
-                               semichord=f["semichord"], elastic_axis=f["elastic_axis"], density=densities)
+    f, (a0, a1, a2) = _state_matrices(aero, sections, densities)
     system = (a0, a1, a2) + _lag_form(a0, a1, a2)
     rest = np.linalg.eigvals(a0)
     rest = np.take_along_axis(rest, np.argsort(rest.imag, axis=1)[:, -2:], axis=1)

@@ -103,14 +103,15 @@ def _terms(a0, a1, a2, lam, vec, inv, row, speed, at, g, h, j, poles):
             j[i, c] = tj
 
 
-def _newton_kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, roots, converged):
-    n = a0.shape[1]
+def _scratch(n):
+    """_terms's work arrays for systems of n states (4 structural, m = n - 4 lag): (at, g, h, j, poles)."""
     m = n - 4
-    at = np.empty((n, n))
-    g = np.empty((2, m), dtype=np.complex128)
-    h = np.empty((m, 2), dtype=np.complex128)
-    j = np.empty((m, 2), dtype=np.complex128)
-    poles = np.empty(m, dtype=np.complex128)
+    return (np.empty((n, n)), np.empty((2, m), dtype=np.complex128), np.empty((m, 2), dtype=np.complex128),
+            np.empty((m, 2), dtype=np.complex128), np.empty(m, dtype=np.complex128))
+
+
+def _newton_kernel(a0, a1, a2, lam, vec, inv, u, guess, steps, tolerance, roots, converged):
+    at, g, h, j, poles = _scratch(a0.shape[1])
     for row in range(a0.shape[0]):
         _terms(a0, a1, a2, lam, vec, inv, row, u[row], at, g, h, j, poles)
         for r in range(2):
@@ -121,11 +122,7 @@ def _kernel(a0, a1, a2, lam, vec, inv, u, guess, systems, steps, tolerance, real
             roots, outside, found):
     count, n = systems.size, a0.shape[1]
     m = n - 4
-    at = np.empty((n, n))
-    g = np.empty((2, m), dtype=np.complex128)
-    h = np.empty((m, 2), dtype=np.complex128)
-    j = np.empty((m, 2), dtype=np.complex128)
-    poles = np.empty(m, dtype=np.complex128)
+    at, g, h, j, poles = _scratch(n)
     dm = np.empty((2, 2), dtype=np.complex128)
     w = np.empty((n, 4))
     w1 = np.empty((4, 4))
@@ -352,6 +349,7 @@ def _inverse4(a, out):
 if AVAILABLE:
     _modulus = _jit(_modulus)
     _terms = _jit(_terms)
+    _scratch = _jit(_scratch)
     _newton = _jit(_newton)
     _newton_kernel = _jit(_newton_kernel)
     _determinant = _jit(_determinant)
