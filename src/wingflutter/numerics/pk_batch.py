@@ -242,9 +242,12 @@ def _past_fold(sections: SectionArrays, rows, speed, p, target, q, ok):
     start[design, branch] = guess
     both = np.ones(rows.size, bool)
     both[design[~found]] = False
-    new, slopes, converged = _correct(sections, rows, target, np.where(both[:, None], start, p))
-    both &= converged.all(axis=1)
-    both &= _square(new[:, 0] - new[:, 1]) > COINCIDENT * COINCIDENT * np.max(_square(new), axis=1)
+    new = np.full((rows.size, 2), complex(np.nan, np.nan))
+    slopes = new.copy()
+    f = np.flatnonzero(both)
+    new[f], slopes[f], converged = _correct(sections, rows[f], target[f], start[f])
+    both[f] = converged.all(axis=1) & (
+        _square(new[f, 0] - new[f, 1]) > COINCIDENT * COINCIDENT * np.max(_square(new[f]), axis=1))
     return new, slopes, both
 
 
